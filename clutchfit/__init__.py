@@ -1,0 +1,37 @@
+"""clutchfit: dynamic models of automotive clutch dampers, identified from rig data.
+
+After C.L. Gaillard and R. Singh, "Dynamic analysis of automotive clutch dampers",
+Applied Acoustics 60 (2000) 399–424.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from . import fit
+from .data import read_data
+from .errors import ClutchfitError, FitError, InputError, OptionError
+from .fit import FitResult, load_fit
+from .models import MODEL_NAMES, Model, get_model
+from .spectra import Spectra, dynamic_stiffness, spectra
+
+try:
+    __version__ = version("clutchfit")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0.0.0"
+
+__all__ = [
+    "MODEL_NAMES",
+    "ClutchfitError",
+    "FitError",
+    "FitResult",
+    "InputError",
+    "Model",
+    "OptionError",
+    "Spectra",
+    "__version__",
+    "dynamic_stiffness",
+    "fit",
+    "get_model",
+    "load_fit",
+    "read_data",
+    "spectra",
+]

@@ -1,0 +1,157 @@
+"""Command line: a thin shell over the Python API (no numerics here)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import traceback
+
+from .errors import ClutchfitError
+
+MODEL_CHOICES = ("A", "B", "C", "D", "E")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _model_options(p, fit=False):
+    p.add_argument("--friction", default="coulomb", help="none | coulomb | jenkins")
+    p.add_argument("--no-inertia", action="store_true", help="massless internal nodes")
+    p.add_argument(
+        "--torque-at",
+        default=None,
+        help="output (transmitted, default) | input (driving point)",
+    )
+    p.add_argument(
+        "--friction-storage", default="describing", help="describing (exact) | neglect (paper)"
+    )
+    p.add_argument(
+        "--friction-law", default="constant", help="constant | centrifugal | centrifugal-torque"
+    )
+
+
+def _options(args) -> dict:
+    out = {
+        "friction": args.friction,
+        "inertia": not args.no_inertia,
+        "friction_storage": args.friction_storage,
+        "friction_law": args.friction_law,
+    }
+    if args.torque_at is not None:
+        out["torque_at"] = args.torque_at
+    return out
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="clutchfit",
+        description="Identify dynamic models of automotive clutch dampers from rig data.",
+    )
+    parser.add_argument("--debug", action="store_true", help="show tracebacks")
+    sub = parser.add_subparsers(dest="command", parser_class=_Parser, metavar="COMMAND")
+
+    p = sub.add_parser("models", help="list models A–E with parameters and equations")
+    p.add_argument("name", nargs="?", help="one model only")
+
+    p = sub.add_parser("spectra", help="evaluate k′, k″, η, Δd, ψ over a grid")
+    p.add_argument(
+        "fit_file", nargs="?", metavar="FIT.json", help="take model and parameters from a fit file"
+    )
+    p.add_argument("--model", help="A | B | C | D | E (without FIT.json)")
+    p.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="SI parameter value (repeatable); others take the model's defaults",
+    )
+    p.add_argument("--freq", default="1:200:400", help="Hz: START:STOP:COUNT[:log] or a,b,c")
+    p.add_argument("--amplitude", default="1", help="deg: list or START:STOP:COUNT")
+    p.add_argument("--convention", default="signed", help="signed | paper (|k″| as plotted)")
+    p.add_argument("-o", "--output", required=True, help="CSV to write")
+    p.add_argument("--plot", help="PNG to write")
+    _model_options(p)
+
+    from .fit.cli import add_fit_parser
+
+    add_fit_parser(sub)
+    return parser
+
+
+def cmd_models(args) -> int:
+    from .models import MODEL_NAMES, get_model
+    from .models.library import FRICTION_PARAMS
+
+    names = [args.name] if args.name else list(MODEL_NAMES)
+    for name in names:
+        m = get_model(name, friction="none")
+        print(f"Model {m.name}: {m.network.structure}")
+        print(f"  k̃(ω) = {m.formula}   (transmitted torque)")
+        for prm in m.parameters:
+            print(
+                f"  {prm.name:<6} [{prm.unit}]  {prm.min:g} … {prm.max:g}  {prm.description}"
+                f"  (default {prm.value:g})"
+            )
+        print()
+    print("Friction element (--friction coulomb|jenkins), in parallel between nodes 1 and 3:")
+    for prm in FRICTION_PARAMS.values():
+        print(f"  {prm.name:<8} [{prm.unit}]  {prm.description}")
+    return 0
+
+
+def cmd_spectra(args) -> int:
+    import numpy as np
+
+    from . import spectra as sp
+    from ._files import atomic_write, check_writable
+    from .models import get_model
+    from .params import parse_assignments, parse_float, parse_grid
+
+    model = get_model(args.model, **_options(args))
+    values = model.defaults()
+    for name, text in parse_assignments(args.param, model.param_names).items():
+        values[name] = parse_float(text, f"--param {name}")
+    freq = parse_grid(args.freq, "--freq")
+    amp = parse_grid(args.amplitude, "--amplitude")
+    check_writable(args.output)
+    if args.plot:
+        check_writable(args.plot)
+    result = sp.spectra(model, values, freq[:, None], amp[None, :], convention=args.convention)
+    table = result.to_pandas().sort_values(["amplitude_deg", "frequency_hz"])
+    header = f"# model: {model.name}\n# convention: {args.convention}\n" + "".join(
+        f"# {k}: {v!r}\n" for k, v in values.items()
+    )
+    atomic_write(args.output, header + table.to_csv(index=False, float_format="%.10g"))
+    print(f"wrote {args.output} ({len(table)} rows, {np.unique(amp).size} amplitude(s))")
+    if args.plot:
+        from .plot import save_figure, spectra_plot
+
+        save_figure(spectra_plot(result), args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+COMMANDS = {"models": cmd_models, "spectra": cmd_spectra}
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    from .fit.cli import FIT_COMMANDS
+
+    handler = {**COMMANDS, **FIT_COMMANDS}[args.command]
+    try:
+        return handler(args)
+    except ClutchfitError as exc:
+        if args.debug:
+            traceback.print_exc()
+        print(f"clutchfit: error: {exc}", file=sys.stderr)
+        return exc.exit_status
+    except KeyboardInterrupt:
+        print("clutchfit: interrupted", file=sys.stderr)
+        return 130

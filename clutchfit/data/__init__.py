@@ -1,0 +1,20 @@
+"""Reading and validating measured data: spectrum files (and loop files)."""
+
+from .spectrum import Spectrum, read_spectrum
+
+__all__ = ["Spectrum", "read_data", "read_spectrum"]
+
+
+def read_data(path, **options):
+    """Read a data file: a spectrum file (DESIGN §2.1) or a loop file (DESIGN §2.2).
+
+    The kind is detected from the columns: a ``time_s`` column makes a loop file.
+    """
+    from .table import read_table
+
+    table = read_table(path)
+    if "time_s" in table.columns:
+        from .loops import read_loops
+
+        return read_loops(path, table=table, **options)
+    return read_spectrum(path, table=table)

@@ -1,0 +1,105 @@
+r"""Batched exploration: many starts improved at once by a projected Levenberg–Marquardt.
+
+Every start is a point :math:`x` of log-parameters. All starts advance together: one
+vectorized evaluation of the residuals and their exact Jacobian (the model's CasADi
+derivatives, translated to numpy) per iteration, then per start the damped Gauss–Newton
+step
+
+.. math:: (J^\top J + \lambda\,\mathrm{diag}(J^\top J))\,\delta = -J^\top r,
+
+projected onto the bounds, accepted where it lowers the cost (λ shrinks) and refused
+where it does not (λ grows). The explored minima are then polished by IPOPT on all data.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _param_tensor(layout, X, fixed, level_index, N):
+    """Parameter values (n_p, M, N) and, per row, which decision variable drives them."""
+    M = X.shape[0]
+    rows, drivers = [], []
+    for kind, ref in layout.rows:
+        if kind == "free":
+            rows.append(np.broadcast_to(np.exp(X[:, ref])[:, None], (M, N)))
+            drivers.append(np.full(N, ref))
+        elif kind == "fixed":
+            rows.append(np.full((M, N), fixed[ref]))
+            drivers.append(np.full(N, -1))
+        else:
+            cols = np.asarray(ref)[np.asarray(level_index)]
+            rows.append(np.exp(X[:, cols]))
+            drivers.append(cols)
+    return np.stack(rows), drivers
+
+
+def residuals_and_jacobian(model, layout, pts, X, want_jac=True):
+    """Weighted residuals (M, 2N) and Jacobian w.r.t. X (M, 2N, n_x) for every start."""
+    omega, amp, ys, yl, ws, wl, fixed, loss_kind, level_index = pts
+    N = omega.size
+    P, drivers = _param_tensor(layout, X, fixed, level_index, N)
+    k_re, k_im, d_re, d_im = model.numpy_jacobian(omega[None, None, :], amp[None, None, :], P)
+    k_re, k_im = k_re[0], k_im[0]
+    if loss_kind == "eta":
+        q = k_im / k_re
+        d_q = (d_im * k_re - k_im * d_re) / k_re**2
+    else:
+        q, d_q = k_im, d_im
+    r = np.concatenate([(k_re - ys) * ws, (q - yl) * wl], axis=1)
+    if not want_jac:
+        return r, None
+    M, n_x = X.shape
+    J = np.zeros((M, 2 * N, n_x))
+    cols = np.arange(N)
+    for j, drv in enumerate(drivers):
+        free = drv >= 0
+        if not free.any():
+            continue
+        # d/dx of exp(x) is the parameter value itself
+        gs = d_re[j] * P[j] * ws
+        gl = d_q[j] * P[j] * wl
+        for k in np.unique(drv[free]):
+            sel = cols[drv == k]
+            J[:, sel, k] += gs[:, sel]
+            J[:, N + sel, k] += gl[:, sel]
+    return r, J
+
+
+def batched_lm(model, layout, pts, X0, lbx, ubx, iterations=40):
+    """Improve every start of ``X0`` (M, n_x); returns ``(X, cost)`` (cost = ½‖r‖²)."""
+    X = np.clip(np.array(X0, float), lbx, ubx)
+    M, n = X.shape
+    with np.errstate(all="ignore"):
+        r, J = residuals_and_jacobian(model, layout, pts, X)
+        cost = _cost(r)
+        lam = np.full(M, 1e-2)
+        eye = np.eye(n)
+        for _ in range(iterations):
+            A = np.einsum("mri,mrj->mij", J, J)
+            g = np.einsum("mri,mr->mi", J, r)
+            D = np.einsum("mii->mi", A) + 1e-12
+            H = A + lam[:, None, None] * (D[:, :, None] * eye)
+            try:
+                step = -np.linalg.solve(H, g[..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                step = -np.stack([np.linalg.lstsq(H[m], g[m], rcond=None)[0] for m in range(M)])
+            step = np.where(np.isfinite(step), step, 0.0)
+            step = np.clip(step, -2.0, 2.0)  # a factor e² per iteration at most
+            Xt = np.clip(X + step, lbx, ubx)
+            rt, Jt = residuals_and_jacobian(model, layout, pts, Xt)
+            ct = _cost(rt)
+            better = ct < cost
+            X[better], r[better], J[better], cost[better] = (
+                Xt[better],
+                rt[better],
+                Jt[better],
+                ct[better],
+            )
+            lam = np.where(better, np.maximum(lam / 3, 1e-9), np.minimum(lam * 4, 1e9))
+    return X, cost
+
+
+def _cost(r):
+    c = 0.5 * np.einsum("mr,mr->m", r, r)
+    return np.where(np.isfinite(c), c, np.inf)

@@ -1,0 +1,109 @@
+r"""Dry friction: the Jenkins element (spring ``kf`` in series with a Coulomb slider ``Tf``).
+
+Time domain: a play (elastic–perfectly-plastic) operator on the relative angle,
+
+.. math:: z \leftarrow \operatorname{clamp}(z + \Delta\theta, -T_f/k_f, T_f/k_f),
+          \qquad T_f(t) = k_f z,
+
+which is exactly the paper's three states (stick, positive slip, negative slip).
+Coulomb friction is its limit :math:`k_f \to \infty`.
+
+Frequency domain: the exact first-harmonic describing function of the bilinear loop.
+With :math:`u = T_f/(k_f\Theta)` and :math:`\cos\varphi = 1 - 2u`, for :math:`u < 1`
+
+.. math:: k'_f = \frac{k_f}{\pi}\left(\varphi - \tfrac12\sin 2\varphi\right), \qquad
+          k''_f = \frac{4T_f(\Theta - T_f/k_f)}{\pi\Theta^2},
+
+and :math:`k'_f = k_f`, :math:`k''_f = 0` while the element sticks (:math:`u \ge 1`).
+The energy per cycle is :math:`\Delta_{d,f} = \pi k''_f\Theta^2 = 4T_f(\Theta - T_f/k_f)`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+
+FRICTION_KINDS = ("none", "coulomb", "jenkins")
+FRICTION_LAWS = ("constant", "centrifugal", "centrifugal-torque")
+FRICTION_STORAGE = ("describing", "neglect")
+
+
+def _g_casadi(phi):
+    """phi - sin(2 phi)/2, with its series where it cancels."""
+    series = phi**3 * (2.0 / 3.0 - phi**2 * (2.0 / 15.0 - phi**2 * 4.0 / 315.0))
+    return ca.if_else(phi < 1e-2, series, phi - 0.5 * ca.sin(2 * phi))
+
+
+def describing_function_sx(Tf, kf, amp, storage: bool = True):
+    """Symbolic ``(k'_f, k''_f)`` of the Jenkins element; ``kf=None`` is Coulomb."""
+    if kf is None:
+        return (ca.SX(0), 4.0 * Tf / (math.pi * amp))
+    u = Tf / (kf * amp)
+    uc = ca.fmin(ca.fmax(u, 0.0), 1.0)
+    phi = 2.0 * ca.asin(ca.sqrt(uc))
+    slipping = u < 1.0
+    k_im = ca.if_else(slipping, 4.0 * Tf * (amp - Tf / kf) / (math.pi * amp**2), 0.0)
+    k_re = ca.if_else(slipping, kf / math.pi * _g_casadi(phi), kf) if storage else ca.SX(0)
+    return k_re, k_im
+
+
+def describing_function(Tf, kf, amp, storage: bool = True):
+    """Numpy ``(k'_f, k''_f)`` of the Jenkins element; ``kf=inf`` is Coulomb.
+
+    An independent (numpy) implementation of :func:`describing_function_sx`.
+    """
+    Tf, amp = np.asarray(Tf, float), np.asarray(amp, float)
+    if np.isinf(kf):
+        return np.zeros(np.broadcast(Tf, amp).shape), 4.0 * Tf / (np.pi * amp)
+    u = Tf / (kf * amp)
+    phi = np.arccos(np.clip(1.0 - 2.0 * u, -1.0, 1.0))
+    slip = u < 1
+    k_re = np.where(slip, kf / np.pi * (phi - 0.5 * np.sin(2 * phi)), kf)
+    k_im = np.where(slip, 4.0 * Tf * (amp - Tf / kf) / (np.pi * amp**2), 0.0)
+    return (k_re if storage else np.zeros_like(k_re)), k_im
+
+
+def energy_per_cycle(Tf, kf, amp):
+    """The paper's :math:`\\Delta_{d,f} = 4T_f(\\Theta - T_f/k_f)` (0 while sticking)."""
+    Tf, amp = np.asarray(Tf, float), np.asarray(amp, float)
+    xy = 0.0 if np.isinf(kf) else Tf / kf
+    return np.where(amp > xy, 4.0 * Tf * (amp - xy), 0.0)
+
+
+def slip_torque(Tf0, coefficient, amp, omega):
+    r"""Frequency-dependent slip torque (paper §6.1):
+
+    .. math:: T_f(\omega) = T_{f0} + c\,\Theta^2\omega^2/2,
+
+    with :math:`c = \mu_f m R` in the paper's form (dimensionally a force) or
+    :math:`c = \mu_f m R^2` in the torque-consistent form.
+    """
+    return Tf0 + coefficient * amp**2 * omega**2 / 2.0
+
+
+def play_operator(theta, Tf, kf, state: float = 0.0):
+    """Torque of the Jenkins element along a relative-angle path ``theta`` (numpy).
+
+    ``state`` is the initial normalized friction state s = kf z / Tf in [-1, 1];
+    ``kf=inf`` gives Coulomb friction. Returns ``(torque, final_state)``.
+    ``Tf`` may be an array (one slip torque per sample).
+    """
+    theta = np.asarray(theta, float)
+    Tf = np.broadcast_to(np.asarray(Tf, float), theta.shape)
+    out = np.empty_like(theta)
+    s = float(state)
+    prev = theta[0]
+    for n, th in enumerate(theta):
+        d = th - prev
+        prev = th
+        if np.isinf(kf):
+            if d > 0:
+                s = 1.0
+            elif d < 0:
+                s = -1.0
+        elif Tf[n] > 0:
+            s = min(1.0, max(-1.0, s + kf * d / Tf[n]))
+        out[n] = Tf[n] * s
+    return out, s

@@ -1,0 +1,82 @@
+"""Figures. The only module of clutchfit that imports matplotlib."""
+
+from __future__ import annotations
+
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import units  # noqa: E402
+from ._files import atomic_write  # noqa: E402
+
+
+def save_figure(fig, path, force: bool = True) -> None:
+    """Save ``fig`` atomically as PNG (or the format of the suffix) and close it."""
+    buf = io.BytesIO()
+    fmt = str(path).rsplit(".", 1)[-1] if "." in str(path) else "png"
+    fig.savefig(buf, format=fmt, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    atomic_write(path, buf.getvalue(), force=force)
+
+
+def spectra_plot(spec, ax=None):
+    """k′, Δd and η against frequency, one curve per amplitude. Returns the figure."""
+    if ax is None:
+        fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    else:
+        fig = ax[0].figure
+    df = spec.to_pandas()
+    for amp, g in df.groupby("amplitude_deg"):
+        label = f"Θ = {amp:g}°"
+        ax[0].plot(g.frequency_hz, g.storage_stiffness_nm_per_deg, label=label)
+        ax[1].plot(g.frequency_hz, g.energy_per_cycle_nm_rad, label=label)
+        ax[2].plot(g.frequency_hz, g.loss_factor, label=label)
+    ax[0].set_ylabel("k′ (N·m/deg)")
+    ax[1].set_ylabel("Δd (N·m·rad)")
+    ax[2].set_ylabel("η")
+    ax[2].set_xlabel("frequency (Hz)")
+    ax[0].set_title(f"model {spec.model} ({spec.convention} convention)")
+    ax[0].legend(fontsize="small")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+    return fig
+
+
+def fit_plot(result, data):
+    """Data per amplitude against the fitted model: k′ and the loss quantity, residuals."""
+    fig, ax = plt.subplots(
+        3, 1, figsize=(7, 9), sharex=True, gridspec_kw={"height_ratios": [3, 3, 2]}
+    )
+    pred = result.predict(data)
+    loss_label = {
+        "loss": ("k″ (N·m/deg)", units.RAD_PER_DEG),
+        "eta": ("η", 1.0),
+    }[data.loss_kind]
+    f_hz = units.rad_s_to_hz(data.omega)
+    amp_deg = units.rad_to_deg(data.amplitude)
+    fine = np.geomspace(f_hz.min(), f_hz.max(), 300)
+    for i, level in enumerate(np.unique(amp_deg)):
+        sel = np.isclose(amp_deg, level)
+        color = f"C{i % 10}"
+        curve = result.predict_grid(fine, level)
+        ax[0].plot(f_hz[sel], units.per_rad_to_per_deg(data.storage[sel]), "o", ms=3, c=color)
+        ax[0].plot(
+            fine, units.per_rad_to_per_deg(curve["storage"]), "-", c=color, label=f"Θ = {level:g}°"
+        )
+        ax[1].plot(f_hz[sel], data.loss[sel] * loss_label[1], "o", ms=3, c=color)
+        ax[1].plot(fine, curve[data.loss_kind] * loss_label[1], "-", c=color)
+        ax[2].plot(f_hz[sel], pred["r_storage"][sel], "o", ms=3, c=color)
+        ax[2].plot(f_hz[sel], pred["r_loss"][sel], "x", ms=3, c=color)
+    ax[0].set_ylabel("k′ (N·m/deg)")
+    ax[1].set_ylabel(loss_label[0])
+    ax[2].set_ylabel("weighted residual\n(o k′, x loss)")
+    ax[2].set_xlabel("frequency (Hz)")
+    ax[0].set_title(f"model {result.model.name} fit: data (dots) vs model (lines)")
+    ax[0].legend(fontsize="small")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+    return fig

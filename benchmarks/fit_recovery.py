@@ -24,8 +24,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 import clutchfit as cf
-from clutchfit import units
-from clutchfit.data.synthetic import synthetic_spectrum
+from clutchfit.data.synthetic import random_parameters, synthetic_spectrum
 from clutchfit.fit import start as st
 from clutchfit.fit.core import _fit_bounds, default_weights
 
@@ -33,54 +32,7 @@ FREQ = np.geomspace(1, 200, 40)
 AMPS = [0.1, 0.5, 1.5]
 
 
-def _lu(rng, lo, hi):
-    return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
-
-
-def random_truth(name: str, rng) -> dict:
-    w = units.hz_to_rad_s
-    k = lambda: _lu(rng, 300, 3000)  # noqa: E731
-    tf = _lu(rng, 0.5, 5.0)
-    if name == "A":
-        k13 = k()
-        return {"k13": k13, "c13": _lu(rng, 0.05, 1.0) * k13 / w(100), "Tf": tf}
-    if name == "B":
-        k12 = k()
-        return {
-            "k12": k12,
-            "c23": k12 / w(_lu(rng, 2, 100)),
-            "J2": k12 / w(_lu(rng, 20, 150)) ** 2,
-            "Tf": tf,
-        }
-    if name == "C":
-        k12, k23 = k(), k()
-        return {
-            "k12": k12,
-            "k23": k23,
-            "c23": k23 / w(_lu(rng, 2, 100)),
-            "J2": (k12 + k23) / w(_lu(rng, 20, 150)) ** 2,
-            "Tf": tf,
-        }
-    if name == "D":
-        k23 = k()
-        c12 = k23 / w(_lu(rng, 2, 50))
-        return {
-            "c12": c12,
-            "k23": k23,
-            "c23": c12 * _lu(rng, 0.01, 0.3),
-            "J2": k23 / w(_lu(rng, 20, 150)) ** 2,
-            "Tf": tf,
-        }
-    k12, k14 = k(), k()
-    return {
-        "k12": k12,
-        "c23": k12 / w(_lu(rng, 20, 150)),
-        "J2": k12 / w(_lu(rng, 30, 150)) ** 2,
-        "k14": k14,
-        "c43": k14 / w(_lu(rng, 1, 10)),
-        "J4": k14 / w(_lu(rng, 30, 150)) ** 2,
-        "Tf": tf,
-    }
+random_truth = random_parameters
 
 
 def oracle_cost(model, data, truth) -> float:

@@ -104,13 +104,22 @@ def cmd_models(args) -> int:
 def cmd_spectra(args) -> int:
     import numpy as np
 
-    from . import spectra as sp
     from ._files import atomic_write, check_writable
     from .models import get_model
     from .params import parse_assignments, parse_float, parse_grid
+    from .spectra import spectra as compute_spectra
 
-    model = get_model(args.model, **_options(args))
-    values = model.defaults()
+    source = None
+    if args.fit_file:
+        from .fit.result import load_fit
+
+        source = load_fit(args.fit_file)
+        model, values = source.model, dict(source.params)
+    elif args.model:
+        model = get_model(args.model, **_options(args))
+        values = model.defaults()
+    else:
+        raise ClutchfitError("spectra needs FIT.json or --model")
     for name, text in parse_assignments(args.param, model.param_names).items():
         values[name] = parse_float(text, f"--param {name}")
     freq = parse_grid(args.freq, "--freq")
@@ -118,10 +127,13 @@ def cmd_spectra(args) -> int:
     check_writable(args.output)
     if args.plot:
         check_writable(args.plot)
-    result = sp.spectra(model, values, freq[:, None], amp[None, :], convention=args.convention)
+    result = compute_spectra(model, values, freq[:, None], amp[None, :], convention=args.convention)
     table = result.to_pandas().sort_values(["amplitude_deg", "frequency_hz"])
-    header = f"# model: {model.name}\n# convention: {args.convention}\n" + "".join(
-        f"# {k}: {v!r}\n" for k, v in values.items()
+    origin = f"# fit: {args.fit_file}\n" if args.fit_file else ""
+    header = (
+        origin
+        + f"# model: {model.name}\n# convention: {args.convention}\n"
+        + "".join(f"# {k}: {v!r}\n" for k, v in values.items())
     )
     atomic_write(args.output, header + table.to_csv(index=False, float_format="%.10g"))
     print(f"wrote {args.output} ({len(table)} rows, {np.unique(amp).size} amplitude(s))")
@@ -155,3 +167,12 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("clutchfit: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug: still one line, the traceback on request
+        if args.debug:
+            raise
+        print(
+            f"clutchfit: internal error: {type(exc).__name__}: {exc}"
+            " (run with --debug for the traceback)",
+            file=sys.stderr,
+        )
+        return 1

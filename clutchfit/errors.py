@@ -45,6 +45,6 @@ class FitError(ClutchfitError):
 def unknown(kind: str, name, valid) -> OptionError:
     """An :class:`OptionError` for an unknown ``name``, suggesting the closest valid ones."""
     valid = [str(v) for v in valid]
-    close = difflib.get_close_matches(str(name), valid, n=2)
+    close = difflib.get_close_matches(str(name), valid, n=2, cutoff=0.5)
     hint = f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close else ""
     return OptionError(f"unknown {kind} {name!r}{hint}; valid: {', '.join(valid)}")

@@ -4,14 +4,11 @@ from __future__ import annotations
 
 import io
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from . import units  # noqa: E402
-from ._files import atomic_write  # noqa: E402
+from . import units
+from ._files import atomic_write
 
 
 def save_figure(fig, path, force: bool = True) -> None:
@@ -52,10 +49,7 @@ def fit_plot(result, data):
         3, 1, figsize=(7, 9), sharex=True, gridspec_kw={"height_ratios": [3, 3, 2]}
     )
     pred = result.predict(data)
-    loss_label = {
-        "loss": ("k″ (N·m/deg)", units.RAD_PER_DEG),
-        "eta": ("η", 1.0),
-    }[data.loss_kind]
+    psi = data.loss_kind == "loss"  # show ψ = π k″ Θ (N·m); η data as η
     f_hz = units.rad_s_to_hz(data.omega)
     amp_deg = units.rad_to_deg(data.amplitude)
     fine = np.geomspace(f_hz.min(), f_hz.max(), 300)
@@ -67,12 +61,19 @@ def fit_plot(result, data):
         ax[0].plot(
             fine, units.per_rad_to_per_deg(curve["storage"]), "-", c=color, label=f"Θ = {level:g}°"
         )
-        ax[1].plot(f_hz[sel], data.loss[sel] * loss_label[1], "o", ms=3, c=color)
-        ax[1].plot(fine, curve[data.loss_kind] * loss_label[1], "-", c=color)
+        if psi:
+            amp = float(units.deg_to_rad(level))
+            ax[1].plot(f_hz[sel], np.pi * data.loss[sel] * amp, "o", ms=3, c=color)
+            ax[1].plot(fine, np.pi * curve["loss"] * amp, "-", c=color)
+        else:
+            ax[1].plot(f_hz[sel], data.loss[sel], "o", ms=3, c=color)
+            ax[1].plot(fine, curve["eta"], "-", c=color)
         ax[2].plot(f_hz[sel], pred["r_storage"][sel], "o", ms=3, c=color)
         ax[2].plot(f_hz[sel], pred["r_loss"][sel], "x", ms=3, c=color)
     ax[0].set_ylabel("k′ (N·m/deg)")
-    ax[1].set_ylabel(loss_label[0])
+    ax[1].set_ylabel("ψ = Δd/Θ (N·m)" if psi else "η")
+    if f_hz.max() > 10 * f_hz.min():
+        ax[2].set_xscale("log")
     ax[2].set_ylabel("weighted residual\n(o k′, x loss)")
     ax[2].set_xlabel("frequency (Hz)")
     ax[0].set_title(f"model {result.model.name} fit: data (dots) vs model (lines)")

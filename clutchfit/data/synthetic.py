@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .. import units
@@ -35,3 +37,66 @@ def synthetic_spectrum(
         loss_source="loss_stiffness" if loss == "loss" else "loss_factor",
         metadata=md,
     )
+
+
+def _lu(rng, lo, hi):
+    return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+
+
+def random_parameters(name: str, rng) -> dict:
+    """Random parameters of model ``name`` (with Coulomb friction) in physical ranges.
+
+    Stiffnesses 300–3000 N·m/rad (5–50 N·m/deg); dashpots and inertias through the corner
+    frequency k/(2πc) and resonance √(k/J)/(2π) they put inside a 1–200 Hz band (so that
+    a spectrum over that band can identify them); slip torque 0.5–5 N·m. Model E's two
+    branches are a "fast" one (corner 20–150 Hz) and a "slow" one (1–10 Hz), the ordering
+    the fit reports (c23 ≤ c43).
+    """
+    w = units.hz_to_rad_s
+
+    def k():
+        return _lu(rng, 300, 3000)
+
+    tf = _lu(rng, 0.5, 5.0)
+    if name == "A":
+        k13 = k()
+        return {"k13": k13, "c13": _lu(rng, 0.05, 1.0) * k13 / w(100), "Tf": tf}
+    if name == "B":
+        k12 = k()
+        return {
+            "k12": k12,
+            "c23": k12 / w(_lu(rng, 2, 100)),
+            "J2": k12 / w(_lu(rng, 20, 150)) ** 2,
+            "Tf": tf,
+        }
+    if name == "C":
+        k12, k23 = k(), k()
+        return {
+            "k12": k12,
+            "k23": k23,
+            "c23": k23 / w(_lu(rng, 2, 100)),
+            "J2": (k12 + k23) / w(_lu(rng, 20, 150)) ** 2,
+            "Tf": tf,
+        }
+    if name == "D":
+        k23 = k()
+        c12 = k23 / w(_lu(rng, 2, 50))
+        return {
+            "c12": c12,
+            "k23": k23,
+            "c23": c12 * _lu(rng, 0.01, 0.3),
+            "J2": k23 / w(_lu(rng, 20, 150)) ** 2,
+            "Tf": tf,
+        }
+    if name == "E":
+        k12, k14 = k(), k()
+        return {
+            "k12": k12,
+            "c23": k12 / w(_lu(rng, 20, 150)),
+            "J2": k12 / w(_lu(rng, 30, 150)) ** 2,
+            "k14": k14,
+            "c43": k14 / w(_lu(rng, 1, 10)),
+            "J4": k14 / w(_lu(rng, 30, 150)) ** 2,
+            "Tf": tf,
+        }
+    raise KeyError(name)

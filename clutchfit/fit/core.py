@@ -70,9 +70,9 @@ def _fit_bounds(model: Model, data: Spectrum, free, bounds):
     return lo, hi
 
 
-def _canonical(model: Model, params: dict, free) -> dict:
+def _canonical(model: Model, params: dict, free, bounds) -> dict:
     """Model E's two Maxwell branches are interchangeable: order them by c23 <= c43."""
-    if model.name != "E":
+    if model.name != "E" or any(n in bounds for n in ("k12", "c23", "J2", "k14", "c43", "J4")):
         return params
     a, b = ("k12", "c23", "J2"), ("k14", "c43", "J4")
     if params["c23"] <= params["c43"]:
@@ -247,7 +247,7 @@ def fit(
     values = dict(fix)
     values.update({n: float(math.exp(x_best[i])) for i, n in enumerate(free)})
     values = {n: values[n] for n in m.param_names}
-    values = _canonical(m, values, free)
+    values = _canonical(m, values, free, bounds)
     x_best = np.log([values[n] for n in free])
 
     # uncertainty: Gauss–Newton covariance in log space, mapped to SI

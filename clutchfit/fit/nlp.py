@@ -119,7 +119,9 @@ class Problem:
             kw["lbg"], kw["ubg"] = lbg, ubg
         sol = self.solver(**kw)
         stats = self.solver.stats()
-        return np.asarray(sol["x"]).ravel(), float(sol["f"]), stats
+        # IPOPT relaxes bounds by a hair (bound_relax_factor); report values inside them
+        x = np.clip(np.asarray(sol["x"]).ravel(), lbx, ubx)
+        return x, float(sol["f"]), stats
 
 
 @functools.lru_cache(maxsize=64)

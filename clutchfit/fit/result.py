@@ -177,7 +177,8 @@ class FitResult:
                 "matrix": [[_f(x) for x in row] for row in self.correlation.to_numpy()],
             },
             "metrics": self.metrics,
-            "solver": self.solver,
+            # wall time is in the report, not in the file: same inputs, same file
+            "solver": {k: v for k, v in self.solver.items() if k != "time_s"},
             "success": self.success,
             "message": self.message,
             "notes": self.notes,

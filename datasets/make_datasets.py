@@ -1,0 +1,77 @@
+"""Make the synthetic datasets of this folder (seeded; run from the repository root).
+
+    python datasets/make_datasets.py
+
+Every file is a spectrum CSV in the format of the README (one row per frequency and
+amplitude, `# key: value` metadata on top). See datasets/README.md for what each file
+honours of the paper and what was assumed.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+import clutchfit as cf
+from clutchfit.data.synthetic import synthetic_spectrum
+
+HERE = Path(__file__).resolve().parent
+
+# Model E (double Maxwell, both inertias) with Coulomb friction. Values chosen so that the
+# transmitted storage stiffness at Θ = 1° is the paper's measured 20.3, 22.11, 19.4 and
+# 18.9 N·m/deg at 1, 50, 75 and 100 Hz (§2), the friction's energy per unit amplitude is
+# the paper's 11.46 N·m (4·Tf, §5.3), and ψ(f) has its minimum between 20 and 100 Hz.
+# The values were found by least squares on those four stiffnesses; the large J4 is what
+# a double-Maxwell network needs to bring k′ at 75–100 Hz below its 1 Hz level: read it
+# as an effective inertia of the rig and damper, not as a disk.
+E_PAPER = {
+    "k12": 3659.24,  # N·m/rad
+    "c23": 2.04742,  # N·m·s/rad
+    "J2": 6.04e-4,  # kg·m²
+    "k14": 1573.07,  # N·m/rad
+    "c43": 413.108,  # N·m·s/rad
+    "J4": 0.808889,  # kg·m²
+    "Tf": 2.865,  # N·m  (4·Tf = 11.46 N·m)
+}
+FREQ_HZ = np.geomspace(1.0, 200.0, 40)
+AMPLITUDES_DEG = [0.1, 0.25, 0.5, 1.0, 1.5]
+MEAN_DEG = 3.0
+NOISE = 0.01
+
+
+def write_spectrum(path: Path, spec, metadata: dict) -> None:
+    df = spec.to_pandas()
+    df.insert(2, "mean_deg", MEAN_DEG)
+    df = df[
+        [
+            "frequency_hz",
+            "amplitude_deg",
+            "mean_deg",
+            "storage_stiffness_nm_per_deg",
+            "energy_per_cycle_nm_rad",
+        ]
+    ]
+    header = "".join(f"# {k}: {v}\n" for k, v in metadata.items())
+    path.write_text(header + df.to_csv(index=False, float_format="%.8g"), encoding="utf-8")
+    print(f"wrote {path.relative_to(HERE.parent)} ({len(df)} rows)")
+
+
+def make_paper_spectrum() -> None:
+    model = cf.get_model("E", friction="coulomb")
+    spec = synthetic_spectrum(model, E_PAPER, FREQ_HZ, AMPLITUDES_DEG, noise=NOISE, seed=2000)
+    write_spectrum(
+        HERE / "paper_clutch_spectrum.csv",
+        spec,
+        {
+            "clutch": "synthetic, after Gaillard & Singh (2000)",
+            "torque_at": "output",
+            "generator": "datasets/make_datasets.py, model E + Coulomb friction, seed 2000",
+            "truth": ", ".join(f"{k}={v:g}" for k, v in E_PAPER.items()),
+            "noise": "1 % relative, Gaussian, on k' and on the loop area",
+        },
+    )
+
+
+if __name__ == "__main__":
+    make_paper_spectrum()

@@ -1,0 +1,42 @@
+"""Regenerate the reference fits of the shipped datasets (run from the repository root).
+
+    python fits/regenerate.py
+
+Each job is the command line a user would type; the fit files carry a fixed creation
+date (SOURCE_DATE_EPOCH) so that regenerating unchanged inputs gives identical files.
+tests/integration/test_reference_fits.py checks that the files here are current.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+EPOCH = "1797120000"  # 2026-12-13T00:00:00Z
+
+# (output file, command-line arguments after "clutchfit")
+JOBS = [
+    (
+        "fits/paper_clutch_spectrum_E.json",
+        ["fit", "datasets/paper_clutch_spectrum.csv", "--model", "E"],
+    ),
+]
+
+
+def main() -> int:
+    os.environ["SOURCE_DATE_EPOCH"] = EPOCH
+    os.chdir(ROOT)
+    from clutchfit.cli import main as cli
+
+    for out, args in JOBS:
+        status = cli([*args, "-o", out, "--force", "--quiet"])
+        if status != 0:
+            print(f"failed: clutchfit {' '.join(args)}", file=sys.stderr)
+            return status
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

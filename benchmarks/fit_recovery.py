@@ -41,15 +41,22 @@ def oracle_cost(model, data, truth) -> float:
     return res.metrics["cost"]
 
 
-def baseline(model, data, starts, rng):
-    """Plain multi-start least squares: uniform random starts in the same log box."""
+def baseline(model, data, starts, rng, box="data"):
+    """Plain multi-start least squares from uniform random starts in a log box.
+
+    ``box="data"``: clutchfit's data-scaled box (a strong baseline); ``"bounds"``: the
+    parameters' physical bounds, what a plain multi-start without clutchfit would use.
+    """
     free = model.param_names
     lo, hi = _fit_bounds(model, data, free, {})
-    box = []
+    edges = []
     for n in free:
-        hl, hh = st.heuristic_box(model, data, n)
-        box.append((math.log(max(hl, lo[n])), math.log(min(hh, hi[n]))))
-    box = np.array(box)
+        if box == "data":
+            hl, hh = st.heuristic_box(model, data, n)
+            edges.append((math.log(max(hl, lo[n])), math.log(min(hh, hi[n]))))
+        else:
+            edges.append((math.log(lo[n]), math.log(hi[n])))
+    box = np.array(edges)
     ws, wl = default_weights(data)
     f = model.numpy_function
     sensor = (2, 3) if model.options.torque_at == "input" else (0, 1)
@@ -73,29 +80,38 @@ def baseline(model, data, starts, rng):
     return costs, times
 
 
+def starts_for(p):
+    if p == 0:
+        return math.inf
+    return 1 if p == 1 else math.ceil(math.log(0.01) / math.log(1 - p))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=20, help="truth sets per model")
     ap.add_argument("--models", default="ABCDE")
-    ap.add_argument("--starts", type=int, default=8, help="starts of the baseline (and clutchfit)")
+    ap.add_argument("--starts", type=int, default=64, help="starts (clutchfit and baseline)")
     ap.add_argument("--seed", type=int, default=2026)
     args = ap.parse_args(argv)
     rng = np.random.default_rng(args.seed)
     print(
         f"{args.n} truth sets per model, 1 % noise, 3 amplitudes x 40 frequencies, "
-        f"{args.starts} starts each"
+        f"{args.starts} starts for clutchfit and for each baseline"
     )
-    header = (
-        f"{'model':<6}{'cf ok':>7}{'cf median s':>13}{'base ok':>9}{'base median s':>15}"
-        f"{'per-start':>11}{'starts@99%':>12}{'base s@99%':>12}{'speed-up@99%':>14}"
+    print("success = the global optimum (cost no worse than a fit started at the truth)")
+    print("baseline 1: least_squares from random starts in clutchfit's data-scaled box")
+    print("baseline 2: the same from random starts within the parameters' physical bounds")
+    print(
+        f"{'model':<6}{'cf ok':>7}{'cf med s':>10}{'b1 ok':>7}{'b1 med s':>10}"
+        f"{'b1/start':>10}{'b1 n@99%':>10}{'b1 s@99%':>10}{'ratio':>8}"
+        f"{'b2 ok':>7}{'b2/start':>10}{'b2 n@99%':>10}{'b2 s@99%':>10}{'ratio':>8}"
     )
-    print(header)
     for name in args.models:
         model = cf.get_model(name)
-        # warm-up: build the NLP once (not timed, as after import in a session)
         d0 = synthetic_spectrum(model, random_truth(name, rng), FREQ, AMPS, 0.01, 0)
-        cf.fit(d0, model)
-        ok, tcf, bok, tb, per_start = 0, [], 0, [], []
+        cf.fit(d0, model)  # warm-up: the NLP is built once per session
+        ok, tcf = 0, []
+        base = {"data": ([], [], []), "bounds": ([], [], [])}  # ok, time per fit, hits
         for i in range(args.n):
             truth = random_truth(name, rng)
             data = synthetic_spectrum(model, truth, FREQ, AMPS, noise=0.01, seed=1000 + i)
@@ -105,22 +121,25 @@ def main(argv=None):
             res = cf.fit(data, model, starts=args.starts)
             tcf.append(time.perf_counter() - t)
             ok += bool(res.success and res.metrics["cost"] <= ref + tol)
-            costs, times = baseline(model, data, args.starts, rng)
-            tb.append(sum(times))
-            hits = [c <= ref + tol for c in costs]
-            bok += any(hits)
-            per_start.extend(hits)
-        p = float(np.mean(per_start))
-        need = (
-            math.inf if p == 0 else (1 if p == 1 else math.ceil(math.log(0.01) / math.log(1 - p)))
-        )
-        t_start = float(np.median(tb)) / args.starts
-        t99 = need * t_start
-        ratio = t99 / float(np.median(tcf))
-        print(
-            f"{name:<6}{ok / args.n:>7.0%}{np.median(tcf):>13.3f}{bok / args.n:>9.0%}"
-            f"{np.median(tb):>15.3f}{p:>11.1%}{need:>12}{t99:>12.3f}{ratio:>13.1f}x"
-        )
+            for kind, (oks, times, hits) in base.items():
+                costs, ts = baseline(model, data, args.starts, rng, box=kind)
+                h = [c <= ref + tol for c in costs]
+                oks.append(any(h))
+                times.append(sum(ts))
+                hits.extend(h)
+        med = float(np.median(tcf))
+        row = f"{name:<6}{ok / args.n:>7.0%}{med:>10.3f}"
+        for kind in ("data", "bounds"):
+            oks, times, hits = base[kind]
+            p = float(np.mean(hits))
+            need = starts_for(p)
+            t99 = need * float(np.median(times)) / args.starts
+            if kind == "data":
+                row += f"{np.mean(oks):>7.0%}{np.median(times):>10.3f}"
+            else:
+                row += f"{np.mean(oks):>7.0%}"
+            row += f"{p:>10.1%}{need:>10}{t99:>10.3f}{t99 / med:>7.1f}x"
+        print(row, flush=True)
 
 
 if __name__ == "__main__":

@@ -77,6 +77,23 @@ def build_parser() -> argparse.ArgumentParser:
     from .fit.cli import add_fit_parser
 
     add_fit_parser(sub)
+
+    p = sub.add_parser("knot", help="the knot of the ψ(f) family: of a fit, or from Eq. 8")
+    p.add_argument("fit_file", nargs="?", metavar="FIT.json", help="a fit with an amplitude law")
+    p.add_argument("--model", help="without FIT.json: the model (e.g. D)")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE")
+    p.add_argument("--parameter", default="k23", help="the amplitude-dependent parameter")
+    p.add_argument("--knot", help="FREQ_HZ:PSI_NM")
+    p.add_argument("--amplitudes", default="0.1,0.5,1,1.5", help="deg")
+    p.add_argument("--theta-ref", type=float, default=1.0, metavar="DEG")
+    p.add_argument("--friction", default="coulomb", help="none | coulomb | jenkins")
+    p.add_argument(
+        "--inertia",
+        action="store_true",
+        help="keep the internal inertias (the paper's §6.2 has none)",
+    )
+    p.add_argument("-o", "--output", help="CSV of the table")
+    p.add_argument("--plot", help="PNG: ψ(f) per amplitude through the knot, and the law")
     return parser
 
 
@@ -145,7 +162,61 @@ def cmd_spectra(args) -> int:
     return 0
 
 
-COMMANDS = {"models": cmd_models, "spectra": cmd_spectra}
+def cmd_knot(args) -> int:
+    from ._files import atomic_write, check_writable
+    from .fit.cli import parse_knot
+    from .knot import knot_family, knot_report
+    from .models import get_model
+    from .params import parse_assignments, parse_float, parse_grid
+
+    for target in (args.output, args.plot):
+        if target:
+            check_writable(target)
+    if args.fit_file:
+        from .fit.result import load_fit
+
+        report = knot_report(load_fit(args.fit_file))
+        print(report.text())
+        if args.output:
+            atomic_write(args.output, report.curves.to_csv(index=False, float_format="%.10g"))
+            print(f"wrote {args.output}")
+        if args.plot:
+            from .plot import knot_plot, save_figure
+
+            save_figure(knot_plot(report), args.plot)
+            print(f"wrote {args.plot}")
+        return 0
+    if not args.model or not args.knot:
+        raise ClutchfitError("knot needs FIT.json, or --model and --knot FREQ_HZ:PSI_NM")
+    knot = parse_knot(args.knot)
+    if not isinstance(knot, tuple):
+        raise ClutchfitError("--knot: give FREQ_HZ:PSI_NM here")
+    model = get_model(args.model, friction=args.friction, inertia=args.inertia)
+    values = model.defaults()
+    for name, text in parse_assignments(args.param, model.param_names).items():
+        values[name] = parse_float(text, f"--param {name}")
+    amps = parse_grid(args.amplitudes, "--amplitudes")
+    table = knot_family(model, values, args.parameter, knot, amps, args.theta_ref)
+    print(
+        f"Model {model.name} ({model.network.structure}), knot {knot[0]:g} Hz, "
+        f"ψk = {knot[1]:g} N·m, θref = {args.theta_ref:g}°"
+    )
+    print("  " + ", ".join(f"{k}={v:g}" for k, v in values.items() if k != args.parameter))
+    print(table.to_string(index=False, float_format=lambda v: f"{v:.6g}"))
+    if table[args.parameter].isna().any():
+        print(f"NaN: no {args.parameter} puts that amplitude through the knot")
+    if args.output:
+        atomic_write(args.output, table.to_csv(index=False, float_format="%.10g"))
+        print(f"wrote {args.output}")
+    if args.plot:
+        from .plot import knot_family_plot, save_figure
+
+        save_figure(knot_family_plot(model, values, table, args.parameter, knot), args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+COMMANDS = {"models": cmd_models, "spectra": cmd_spectra, "knot": cmd_knot}
 
 
 def main(argv=None) -> int:
@@ -164,6 +235,9 @@ def main(argv=None) -> int:
             traceback.print_exc()
         print(f"clutchfit: error: {exc}", file=sys.stderr)
         return exc.exit_status
+    except BrokenPipeError:  # output piped into head & co.
+        sys.stderr.close()
+        return 0
     except KeyboardInterrupt:
         print("clutchfit: interrupted", file=sys.stderr)
         return 130

@@ -81,3 +81,58 @@ def fit_plot(result, data):
     for a in ax:
         a.grid(True, alpha=0.3)
     return fig
+
+
+def knot_plot(report):
+    """ψ(f) of a fit per amplitude, its knot and the curves' crossings; the law below."""
+    fig, ax = plt.subplots(2, 1, figsize=(7, 8))
+    df = report.curves
+    for amp, g in df.groupby("amplitude_deg"):
+        ax[0].plot(g.frequency_hz, g.energy_per_amplitude_nm, label=f"Θ = {amp:g}°")
+    if report.knot:
+        ax[0].plot(report.knot["freq_hz"], report.knot["psi_nm"], "k*", ms=14, label="knot")
+    for f, p in report.crossings:
+        ax[0].plot(f, p, "ko", mfc="none", ms=8)
+    ax[0].set_xscale("log")
+    ax[0].set_xlabel("frequency (Hz)")
+    ax[0].set_ylabel("ψ = Δd/Θ (N·m)")
+    ax[0].legend(fontsize="small")
+    ax[0].grid(True, alpha=0.3)
+    law = report.law
+    if law:
+        a = np.array([float(k) for k in law["values"]])
+        v = np.array(list(law["values"].values()))
+        ax[1].loglog(a / law["theta_ref_deg"], v, "o-")
+        ax[1].set_xlabel("p = Θ/θref")
+        ax[1].set_ylabel(f"{law['parameter']} (SI)")
+        ax[1].set_title(f"amplitude law ({law['law']})")
+        ax[1].grid(True, which="both", alpha=0.3)
+    else:
+        ax[1].set_axis_off()
+    return fig
+
+
+def knot_family_plot(model, params, table, parameter, knot):
+    """ψ(f) for each amplitude with the parameter value that puts it through the knot."""
+    from .spectra import spectra
+
+    fig, ax = plt.subplots(2, 1, figsize=(7, 8))
+    f = np.geomspace(max(knot[0] / 50, 0.1), knot[0] * 20, 400)
+    for _, row in table.iterrows():
+        if not np.isfinite(row[parameter]):
+            continue
+        s = spectra(
+            model, {**params, parameter: row[parameter]}, freq_hz=f, amplitude_deg=row.amplitude_deg
+        )
+        ax[0].plot(f, s.psi, label=f"Θ = {row.amplitude_deg:g}°")
+    ax[0].plot(knot[0], knot[1], "k*", ms=14, label="knot")
+    ax[0].set_xscale("log")
+    ax[0].set_xlabel("frequency (Hz)")
+    ax[0].set_ylabel("ψ = Δd/Θ (N·m)")
+    ax[0].legend(fontsize="small")
+    ax[0].grid(True, alpha=0.3)
+    ax[1].loglog(table.p, table[parameter], "o-")
+    ax[1].set_xlabel("p = Θ/θref")
+    ax[1].set_ylabel(f"{parameter} (SI)")
+    ax[1].grid(True, which="both", alpha=0.3)
+    return fig

@@ -73,5 +73,50 @@ def make_paper_spectrum() -> None:
     )
 
 
+# Inertialess model D with Coulomb friction and k23 depending on the amplitude through the
+# paper's Eq. (8), so that every amplitude's ψ(f) passes through the knot (55 Hz, 28.1 N·m).
+KNOT = {"freq_hz": 55.0, "psi_nm": 28.1}
+D_KNOT = {"c12": 15.0, "c23": 0.5, "Tf": 2.865}  # N·m·s/rad, N·m·s/rad, N·m
+KNOT_AMPLITUDES_DEG = [0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5]
+
+
+def make_knot_spectrum() -> None:
+    from clutchfit import units
+    from clutchfit.models.amplitude import AmplitudeLaw, knot_k23
+
+    model = cf.get_model("D", friction="coulomb", inertia=False)
+    theta_ref = float(units.deg_to_rad(1.0))
+    amps = units.deg_to_rad(np.array(KNOT_AMPLITUDES_DEG))
+    k23 = knot_k23(
+        D_KNOT["c12"],
+        D_KNOT["c23"],
+        D_KNOT["Tf"],
+        float(units.hz_to_rad_s(KNOT["freq_hz"])),
+        KNOT["psi_nm"],
+        amps,
+        theta_ref,
+    )
+    law = AmplitudeLaw("k23", "free", theta_ref, levels=amps, values=k23)
+    params = {**D_KNOT, "k23": float(k23[KNOT_AMPLITUDES_DEG.index(1.0)])}
+    spec = synthetic_spectrum(
+        model, params, FREQ_HZ, KNOT_AMPLITUDES_DEG, noise=NOISE, seed=2001, amplitude_law=law
+    )
+    write_spectrum(
+        HERE / "knot_spectrum.csv",
+        spec,
+        {
+            "clutch": "synthetic, after Gaillard & Singh (2000) §6.2",
+            "torque_at": "output",
+            "generator": "datasets/make_datasets.py, model D (no inertia) + Coulomb, seed 2001",
+            "truth": ", ".join(f"{k}={v:g}" for k, v in D_KNOT.items())
+            + "; k23 by Eq. 8: "
+            + ", ".join(f"{a:g}deg={v:.6g}" for a, v in zip(KNOT_AMPLITUDES_DEG, k23)),
+            "knot": f"{KNOT['freq_hz']:g} Hz, {KNOT['psi_nm']:g} N·m",
+            "noise": "1 % relative, Gaussian, on k' and on the loop area",
+        },
+    )
+
+
 if __name__ == "__main__":
     make_paper_spectrum()
+    make_knot_spectrum()

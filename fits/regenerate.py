@@ -22,6 +22,20 @@ JOBS = [
         "fits/paper_clutch_spectrum_E.json",
         ["fit", "datasets/paper_clutch_spectrum.csv", "--model", "E"],
     ),
+    (
+        "fits/knot_spectrum_D.json",
+        [
+            "fit",
+            "datasets/knot_spectrum.csv",
+            "--model",
+            "D",
+            "--no-inertia",
+            "--amplitude-dependent",
+            "k23",
+            "--knot",
+            "free",
+        ],
+    ),
 ]
 
 

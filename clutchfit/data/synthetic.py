@@ -11,17 +11,31 @@ from .spectrum import Spectrum
 
 
 def synthetic_spectrum(
-    model, params, freq_hz, amplitude_deg, noise=0.0, seed=0, loss="loss", metadata=None
+    model,
+    params,
+    freq_hz,
+    amplitude_deg,
+    noise=0.0,
+    seed=0,
+    loss="loss",
+    metadata=None,
+    amplitude_law=None,
 ) -> Spectrum:
     """Spectrum of ``model`` at every (frequency, amplitude) pair, with relative noise.
 
     ``noise`` is the relative standard deviation of independent Gaussian errors on k′ and
     on the loss quantity. ``loss`` chooses the quantity held: ``"loss"`` (k″) or ``"eta"``.
+    ``amplitude_law`` (:class:`~clutchfit.models.amplitude.AmplitudeLaw`) makes one
+    parameter depend on the amplitude.
     """
     f, a = np.meshgrid(np.asarray(freq_hz, float), np.asarray(amplitude_deg, float))
     omega = units.hz_to_rad_s(f.ravel())
     amp = units.deg_to_rad(a.ravel())
-    k = model.evaluate(omega, amp, model.param_vector(params))["total"]
+    P = model.param_vector(params)
+    if amplitude_law is not None:
+        P = np.repeat(P[:, None], amp.size, axis=1)
+        P[model.param_names.index(amplitude_law.parameter)] = amplitude_law.at(amp, warn=False)
+    k = model.evaluate(omega, amp, P)["total"]
     rng = np.random.default_rng(seed)
     storage = k.real * (1 + noise * rng.standard_normal(omega.size))
     q = k.imag if loss == "loss" else k.imag / k.real

@@ -39,6 +39,28 @@ def add_fit_parser(sub) -> None:
     )
     p.add_argument("--hessian", default="exact", help="exact | gauss-newton")
     p.add_argument(
+        "--amplitude-dependent",
+        metavar="NAME",
+        help="one parameter that depends on the amplitude (e.g. k23)",
+    )
+    p.add_argument(
+        "--amplitude-law",
+        default="free",
+        help="free (a value per amplitude level, default) | power (q_ref·p^β)",
+    )
+    p.add_argument(
+        "--theta-ref",
+        type=float,
+        default=1.0,
+        metavar="DEG",
+        help="reference amplitude θref of p = Θ/θref (default 1°)",
+    )
+    p.add_argument(
+        "--knot",
+        default="none",
+        help="none (default) | free | FREQ_HZ:PSI_NM (fixed knot of the ψ curves)",
+    )
+    p.add_argument(
         "--max-iter",
         type=int,
         default=None,
@@ -74,6 +96,21 @@ def _parse_bounds(items, names):
     return out
 
 
+def parse_knot(text):
+    """``none`` | ``free`` | ``55:28.1`` -> None, "free" or (55.0, 28.1)."""
+    from ..params import parse_float
+
+    t = str(text).strip().lower()
+    if t in ("none", ""):
+        return None
+    if t == "free":
+        return "free"
+    f, sep, psi = t.partition(":")
+    if not sep:
+        raise OptionError(f"--knot: expected none, free or FREQ_HZ:PSI_NM, got {text!r}")
+    return (parse_float(f, "--knot frequency"), parse_float(psi, "--knot psi"))
+
+
 def _progress(stream=sys.stderr):
     t0 = time.perf_counter()
 
@@ -106,6 +143,11 @@ def cmd_fit(args) -> int:
     built = {n: get_model(n, **opts) for n in models}
     all_names = sorted({p for m in built.values() for p in m.param_names})
     fix_all = _parse_fix(args.fix, all_names)
+    knot = parse_knot(args.knot)
+    if args.amplitude_dependent and args.amplitude_dependent not in all_names:
+        from ..errors import unknown
+
+        raise unknown("parameter for --amplitude-dependent", args.amplitude_dependent, all_names)
     bounds_all = _parse_bounds(args.bound, all_names)
     stem = Path(args.data).stem
     if name == "ALL":
@@ -130,6 +172,12 @@ def cmd_fit(args) -> int:
             res = fit(
                 data,
                 m,
+                amplitude_dependent=(
+                    args.amplitude_dependent if args.amplitude_dependent in m.param_names else None
+                ),
+                amplitude_law=args.amplitude_law,
+                theta_ref_deg=args.theta_ref,
+                knot=knot,
                 fix=fix,
                 bounds=bounds,
                 starts=args.starts,

@@ -16,29 +16,35 @@ from __future__ import annotations
 import numpy as np
 
 
-def _param_tensor(layout, X, fixed, level_index, N):
-    """Parameter values (n_p, M, N) and, per row, which decision variable drives them."""
-    M = X.shape[0]
+def _param_tensor(layout, X, fixed, amp):
+    """Parameter values (n_p, M, N) and, per row, ``[(k, dP/dx_k / P, points), ...]``."""
+    M, N = X.shape[0], amp.size
+    ones = np.ones(N)
     rows, drivers = [], []
     for kind, ref in layout.rows:
         if kind == "free":
             rows.append(np.broadcast_to(np.exp(X[:, ref])[:, None], (M, N)))
-            drivers.append(np.full(N, ref))
+            drivers.append([(ref, ones, slice(None))])
         elif kind == "fixed":
             rows.append(np.full((M, N), fixed[ref]))
-            drivers.append(np.full(N, -1))
+            drivers.append([])
+        elif kind == "levels":
+            idx = np.asarray(layout.level_index)
+            rows.append(np.exp(X[:, np.asarray(ref)[idx]]))
+            drivers.append([(ref[lv], ones, idx == lv) for lv in range(len(ref))])
         else:
-            cols = np.asarray(ref)[np.asarray(level_index)]
-            rows.append(np.exp(X[:, cols]))
-            drivers.append(cols)
+            k_ref, k_beta = ref
+            lp = np.log(amp / layout.theta_ref)
+            rows.append(np.exp(X[:, [k_ref]] + X[:, [k_beta]] * lp[None, :]))
+            drivers.append([(k_ref, ones, slice(None)), (k_beta, lp, slice(None))])
     return np.stack(rows), drivers
 
 
 def residuals_and_jacobian(model, layout, pts, X, want_jac=True):
     """Weighted residuals (M, 2N) and Jacobian w.r.t. X (M, 2N, n_x) for every start."""
-    omega, amp, ys, yl, ws, wl, fixed, loss_kind, level_index = pts
+    omega, amp, ys, yl, ws, wl, fixed, loss_kind = pts
     N = omega.size
-    P, drivers = _param_tensor(layout, X, fixed, level_index, N)
+    P, drivers = _param_tensor(layout, X, fixed, amp)
     k_re, k_im, d_re, d_im = model.numpy_jacobian(omega[None, None, :], amp[None, None, :], P)
     k_re, k_im = k_re[0], k_im[0]
     if loss_kind == "eta":
@@ -51,18 +57,14 @@ def residuals_and_jacobian(model, layout, pts, X, want_jac=True):
         return r, None
     M, n_x = X.shape
     J = np.zeros((M, 2 * N, n_x))
-    cols = np.arange(N)
     for j, drv in enumerate(drivers):
-        free = drv >= 0
-        if not free.any():
+        if not drv:
             continue
-        # d/dx of exp(x) is the parameter value itself
         gs = d_re[j] * P[j] * ws
         gl = d_q[j] * P[j] * wl
-        for k in np.unique(drv[free]):
-            sel = cols[drv == k]
-            J[:, sel, k] += gs[:, sel]
-            J[:, N + sel, k] += gl[:, sel]
+        for k, coeff, sel in drv:
+            J[:, :N, k][:, sel] += (gs * coeff)[:, sel]
+            J[:, N:, k][:, sel] += (gl * coeff)[:, sel]
     return r, J
 
 

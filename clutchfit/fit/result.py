@@ -69,14 +69,36 @@ class FitResult:
     message: str = ""
     created: str = field(default_factory=_now)
     version: str = ""
-    amplitude_dependent: dict | None = None
+    estimates: dict | None = None
+    units: dict | None = None
+    amplitude_law: object = None
+    amplitude_stderr: dict | None = None
     knot: dict | None = None
+
+    def __post_init__(self):
+        if self.estimates is None:
+            self.estimates = {n: self.params[n] for n in self.free}
+        if self.units is None:
+            self.units = {n: self.model.parameter(n).unit for n in self.free}
+
+    @property
+    def amplitude_dependent(self) -> dict | None:
+        """The amplitude law as in the fit file, or None."""
+        if self.amplitude_law is None:
+            return None
+        return self.amplitude_law.to_dict(self.amplitude_stderr)
 
     # -- evaluation ------------------------------------------------------------------------
     def param_matrix(self, amp, params=None):
-        """Parameter vector (or matrix with a column per amplitude) for the model."""
+        """Parameter vector, or with an amplitude law a matrix with a column per amplitude."""
         params = self.params if params is None else params
-        return self.model.param_vector(params)
+        vec = self.model.param_vector(params)
+        if self.amplitude_law is None:
+            return vec
+        amp = np.atleast_1d(np.asarray(amp, float))
+        P = np.repeat(vec[:, None], amp.size, axis=1)
+        P[self.model.param_names.index(self.amplitude_law.parameter)] = self.amplitude_law.at(amp)
+        return P
 
     def predict_grid(self, freq_hz, amplitude_deg) -> dict:
         """Model k′, k″, η at frequencies (Hz) for one amplitude (deg), SI."""
@@ -119,25 +141,43 @@ class FitResult:
             f"    rms weighted residual: k′ {self.metrics['rms_storage']:.4g}, "
             f"loss {self.metrics['rms_loss']:.4g}",
             "[[Parameters]]",
-            f"    {'name':<9}{'value (SI)':>14} {'unit':<10}{'± stderr':>12}"
+            f"    {'name':<11}{'value (SI)':>14} {'unit':<10}{'± stderr':>12}"
             f"{'95 % interval':>28}   {'display':>14}",
         ]
+        law = self.amplitude_law
+        for name in self.free:
+            v = self.estimates[name]
+            unit = self.units[name]
+            dv, du = units.param_to_display(v, unit)
+            se = self.stderr.get(name)
+            lo, hi = self.ci95.get(name) or (math.nan, math.nan)
+            flag = "" if self.identifiable.get(name, True) else "  (not identifiable)"
+            lines.append(
+                f"    {name:<11}{v:>14.6g} {unit:<10}{se:>12.3g}"
+                f"   [{lo:>11.5g}, {hi:>11.5g}]   {dv:>10.5g} {du}{flag}"
+            )
         for name in self.model.param_names:
+            if name in self.free or (law is not None and name == law.parameter):
+                continue
             v = self.params[name]
             unit = self.model.parameter(name).unit
             dv, du = units.param_to_display(v, unit)
-            if name in self.free:
-                se = self.stderr.get(name)
-                lo, hi = self.ci95.get(name) or (math.nan, math.nan)
-                flag = "" if self.identifiable.get(name, True) else "  (not identifiable)"
-                lines.append(
-                    f"    {name:<9}{v:>14.6g} {unit:<10}{se:>12.3g}"
-                    f"   [{lo:>11.5g}, {hi:>11.5g}]   {dv:>10.5g} {du}{flag}"
-                )
-            else:
-                lines.append(
-                    f"    {name:<9}{v:>14.6g} {unit:<10}{'(fixed)':>12}{'':>31}{dv:>10.5g} {du}"
-                )
+            lines.append(
+                f"    {name:<11}{v:>14.6g} {unit:<10}{'(fixed)':>12}{'':>31}{dv:>10.5g} {du}"
+            )
+        if law is not None:
+            lines.append(
+                f"[[Amplitude law]] {law.parameter}: {law.law}, θref = "
+                f"{float(units.rad_to_deg(law.theta_ref)):g}°; value at θref "
+                f"{law.reference_value():.6g} {self.model.parameter(law.parameter).unit}"
+            )
+        if self.knot is not None:
+            k = self.knot
+            lines.append(
+                f"[[Knot]] {k['freq_hz']:.6g} Hz, ψk = {k['psi_nm']:.6g} N·m "
+                f"({'fixed' if k['fixed'] else 'fitted'}; largest relative miss "
+                f"{k['max_relative_miss']:.2g})"
+            )
         if len(self.free) > 1:
             corr = self.correlation
             pairs = [
@@ -156,6 +196,7 @@ class FitResult:
     # -- JSON ------------------------------------------------------------------------
     def to_dict(self) -> dict:
         params = {}
+        law_param = self.amplitude_law.parameter if self.amplitude_law is not None else None
         for name in self.model.param_names:
             prm = self.model.parameter(name)
             free = name in self.free
@@ -164,14 +205,27 @@ class FitResult:
                 "unit": prm.unit,
                 "stderr": self.stderr.get(name) if free else None,
                 "ci95": list(self.ci95[name]) if free and self.ci95.get(name) else None,
-                "fixed": not free,
+                "fixed": not free and name != law_param,
                 "identifiable": bool(self.identifiable.get(name, True)) if free else None,
             }
+            if name == law_param:
+                params[name]["amplitude_dependent"] = True
+        estimates = {
+            n: {
+                "value": self.estimates[n],
+                "unit": self.units[n],
+                "stderr": self.stderr.get(n),
+                "ci95": list(self.ci95[n]) if self.ci95.get(n) else None,
+                "identifiable": bool(self.identifiable.get(n, True)),
+            }
+            for n in self.free
+        }
         out = {
             "schema": SCHEMA,
             "model": self.model.name,
             "options": self.options,
             "parameters": params,
+            "estimates": estimates,
             "correlation": {
                 "names": list(self.free),
                 "matrix": [[_f(x) for x in row] for row in self.correlation.to_numpy()],
@@ -208,12 +262,20 @@ class FitResult:
             model = get_model(d["model"], **{k: opts[k] for k in _MODEL_OPTION_KEYS if k in opts})
             prm = d["parameters"]
             params = {n: float(prm[n]["value"]) for n in model.param_names}
-            free = [n for n in model.param_names if not prm[n]["fixed"]]
-            stderr = {n: _nf(prm[n]["stderr"]) for n in free}
+            est = d.get("estimates")
+            if est is None:  # written before the estimates section existed
+                est = {n: prm[n] for n in model.param_names if not prm[n]["fixed"]}
+            free = list(est)
+            stderr = {n: _nf(est[n]["stderr"]) for n in free}
             ci95 = {
-                n: tuple(_nf(x) for x in prm[n]["ci95"]) if prm[n]["ci95"] else None for n in free
+                n: tuple(_nf(x) for x in est[n]["ci95"]) if est[n]["ci95"] else None for n in free
             }
-            ident = {n: bool(prm[n].get("identifiable", True)) for n in free}
+            ident = {n: bool(est[n].get("identifiable", True)) for n in free}
+            law = None
+            if d.get("amplitude_dependent"):
+                from ..models.amplitude import AmplitudeLaw
+
+                law = AmplitudeLaw.from_dict(d["amplitude_dependent"])
             corr = d["correlation"]
             corr_df = pd.DataFrame(
                 np.array([[_nf(x) for x in r] for r in corr["matrix"]], float).reshape(
@@ -239,7 +301,10 @@ class FitResult:
                 message=d.get("message", ""),
                 created=d.get("created", ""),
                 version=d.get("clutchfit_version", ""),
-                amplitude_dependent=d.get("amplitude_dependent"),
+                estimates={n: float(est[n]["value"]) for n in free},
+                units={n: est[n].get("unit", "") for n in free},
+                amplitude_law=law,
+                amplitude_stderr=(d.get("amplitude_dependent") or {}).get("stderr"),
                 knot=d.get("knot"),
             )
         except InputError:

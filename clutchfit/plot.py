@@ -85,7 +85,7 @@ def fit_plot(result, data):
 
 def knot_plot(report):
     """ψ(f) of a fit per amplitude, its knot and the curves' crossings; the law below."""
-    fig, ax = plt.subplots(2, 1, figsize=(7, 8))
+    fig, ax = plt.subplots(2, 1, figsize=(7, 8), layout="constrained")
     df = report.curves
     for amp, g in df.groupby("amplitude_deg"):
         ax[0].plot(g.frequency_hz, g.energy_per_amplitude_nm, label=f"Θ = {amp:g}°")
@@ -116,7 +116,7 @@ def knot_family_plot(model, params, table, parameter, knot):
     """ψ(f) for each amplitude with the parameter value that puts it through the knot."""
     from .spectra import spectra
 
-    fig, ax = plt.subplots(2, 1, figsize=(7, 8))
+    fig, ax = plt.subplots(2, 1, figsize=(7, 8), layout="constrained")
     f = np.geomspace(max(knot[0] / 50, 0.1), knot[0] * 20, 400)
     for _, row in table.iterrows():
         if not np.isfinite(row[parameter]):

@@ -417,9 +417,12 @@ def fit(
     if not polish:
         polish = [X[order[0]]]
     if knot_mode == "free":
-        wk0, pk0 = initial_knot(data)
-        tail = np.clip(np.log([wk0, pk0]), lbx[-2:], ubx[-2:])
-        polish = [np.concatenate([x0, tail]) for x0 in polish]
+        knots = _knot_candidates(m, rows, polish[0], fixed_vals, levels, theta_ref, data)
+        polish = [
+            np.concatenate([x0, np.clip(np.log(kn), lbx[-2:], ubx[-2:])])
+            for x0 in polish[:2]
+            for kn in knots
+        ]
     finals = []
     for k, x0 in enumerate(polish):
         x, f, s_ = problem.solve(np.clip(x0, lbx, ubx), p, lbx, ubx)
@@ -588,6 +591,45 @@ def fit(
         amplitude_stderr=law_stderr,
         knot=knot_out,
     )
+
+
+def _level_params(rows, x, fixed, level, level_amp, theta_ref):
+    """Numeric parameter vector at one amplitude level (mirror of nlp.level_vector)."""
+    out = []
+    for kind, ref in rows:
+        if kind == "free":
+            out.append(math.exp(x[ref]))
+        elif kind == "fixed":
+            out.append(fixed[ref])
+        elif kind == "levels":
+            out.append(math.exp(x[ref[level]]))
+        else:
+            out.append(math.exp(x[ref[0]] + x[ref[1]] * math.log(level_amp / theta_ref)))
+    return np.array(out)
+
+
+def _knot_candidates(m, rows, x, fixed, levels, theta_ref, data, n=3):
+    """Start values (ωk, ψk) for a free knot: where the explored (unconstrained) ψ curves
+    of all amplitudes are closest together, relative spread, best ``n`` local minima; the
+    crossing of the measured curves is added as one more."""
+    grid = np.geomspace(data.omega.min(), data.omega.max(), 300)
+    curves = []
+    for lv, a in enumerate(levels):
+        P = _level_params(rows, x, fixed, lv, a, theta_ref)
+        k = m.evaluate(grid, np.full(grid.size, a), P)["total"]
+        curves.append(np.pi * a * k.imag)
+    curves = np.array(curves)
+    mean = np.mean(curves, axis=0)
+    spread = np.std(curves, axis=0) / np.maximum(np.abs(mean), 1e-300)
+    interior = [
+        i
+        for i in range(1, grid.size - 1)
+        if spread[i] <= spread[i - 1] and spread[i] <= spread[i + 1]
+    ]
+    interior.sort(key=lambda i: spread[i])
+    out = [(float(grid[i]), float(abs(mean[i]))) for i in interior[:n]]
+    out.append(initial_knot(data))
+    return out
 
 
 def _converged(runs):

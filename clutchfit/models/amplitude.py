@@ -65,13 +65,14 @@ class AmplitudeLaw:
                 stacklevel=3,
             )
         if lp.size == 1:
-            return np.full(amp.shape, self.values[0])
+            return np.full(amp.shape, float(self.values[0]))
         slope_lo = (lq[1] - lq[0]) / (lp[1] - lp[0])
         slope_hi = (lq[-1] - lq[-2]) / (lp[-1] - lp[-2])
         y = np.interp(x, lp, lq)
         y = np.where(x < lp[0], lq[0] + slope_lo * (x - lp[0]), y)
         y = np.where(x > lp[-1], lq[-1] + slope_hi * (x - lp[-1]), y)
-        return np.exp(y)
+        nearest = np.argmin(np.abs(amp[..., None] - self.levels), axis=-1)
+        return np.where(on_level, self.values[nearest], np.exp(y))
 
     def reference_value(self) -> float:
         """The value at p = 1 (Θ = θref)."""

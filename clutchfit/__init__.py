@@ -11,6 +11,7 @@ from .data import read_data
 from .errors import ClutchfitError, FitError, InputError, OptionError
 from .fit import FitResult, load_fit
 from .models import MODEL_NAMES, Model, get_model
+from .simulate import simulate_loop
 from .spectra import Spectra, dynamic_stiffness, spectra
 
 try:
@@ -33,5 +34,6 @@ __all__ = [
     "get_model",
     "load_fit",
     "read_data",
+    "simulate_loop",
     "spectra",
 ]

@@ -88,22 +88,37 @@ def play_operator(theta, Tf, kf, state: float = 0.0):
 
     ``state`` is the initial normalized friction state s = kf z / Tf in [-1, 1];
     ``kf=inf`` gives Coulomb friction. Returns ``(torque, final_state)``.
-    ``Tf`` may be an array (one slip torque per sample).
+
+    Exact for any sampled path: between two reversals of the path the element follows
+    s = clamp(s0 + kf (θ − θ0) / Tf, −1, 1) (stick, then slip), which is the paper's
+    three-state logic; the path is processed one monotone segment at a time.
     """
     theta = np.asarray(theta, float)
-    Tf = np.broadcast_to(np.asarray(Tf, float), theta.shape)
     out = np.empty_like(theta)
+    if theta.size == 0:
+        return out, float(state)
+    if Tf <= 0:
+        out[:] = 0.0
+        return out, float(state)
+    d = np.diff(theta)
+    direction = np.sign(d)
+    # segment boundaries: where the direction of motion changes (zero steps join either side)
+    nz = np.flatnonzero(direction)
     s = float(state)
-    prev = theta[0]
-    for n, th in enumerate(theta):
-        d = th - prev
-        prev = th
+    out[0] = Tf * s
+    if nz.size == 0:
+        out[:] = Tf * s
+        return out, s
+    turns = nz[1:][direction[nz[1:]] != direction[nz[:-1]]]
+    starts = np.concatenate([[0], turns])
+    ends = np.concatenate([turns, [theta.size - 1]])
+    for i0, i1 in zip(starts, ends):
+        seg = theta[i0 : i1 + 1]
+        rel = seg - seg[0]
         if np.isinf(kf):
-            if d > 0:
-                s = 1.0
-            elif d < 0:
-                s = -1.0
-        elif Tf[n] > 0:
-            s = min(1.0, max(-1.0, s + kf * d / Tf[n]))
-        out[n] = Tf[n] * s
+            sv = np.where(rel == 0, s, np.sign(rel))
+        else:
+            sv = np.clip(s + kf * rel / Tf, -1.0, 1.0)
+        out[i0 : i1 + 1] = Tf * sv
+        s = float(sv[-1])
     return out, s

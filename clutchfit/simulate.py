@@ -320,3 +320,37 @@ def simulate_loop(
         **options,
     )
     return loop.to_pandas()
+
+
+def simulate_path(source, params=None, time=None, angle=None, amplitude=None):
+    """Torque (N·m) of a clutch model driven along a sampled angle path (rad), from rest.
+
+    ``time`` must be uniformly sampled. The angle rate for the dashpots is the central
+    difference of the path. ``amplitude`` (rad) picks the parameter values of a fit with an
+    amplitude law (default: half the path's peak-to-peak).
+    """
+    model, values, fit = _resolve(source, params)
+    t = np.asarray(time, float)
+    th = np.asarray(angle, float)
+    h = float(np.median(np.diff(t)))
+    if np.max(np.abs(np.diff(t) - h)) > 1e-6 * h:
+        raise OptionError("simulate_path needs uniformly sampled time")
+    amp = float(amplitude) if amplitude is not None else 0.5 * float(np.ptp(th))
+    if fit is not None and getattr(fit, "amplitude_law", None) is not None:
+        vec = fit.param_matrix(np.array([amp]), values)[:, 0]
+        values = dict(zip(model.param_names, vec))
+    dth = np.gradient(th, h)
+    stepper = NetworkStepper(model, values, h)
+    u = np.column_stack([th, dth])
+    if stepper.n:
+        xs = stepper.run(stepper.consistent_state(th[0], 0.0), u)
+    else:
+        xs = np.zeros((th.size, 0))
+    torque = stepper.torque(xs, th, dth)
+    opts = model.options
+    if opts.friction != "none":
+        if opts.friction_law != "constant":
+            raise OptionError("simulate_path: a frequency-dependent slip torque needs a harmonic")
+        kf = values["kf"] if opts.friction == "jenkins" else math.inf
+        torque = torque + play_operator(th, values["Tf"], kf, 0.0)[0]
+    return torque

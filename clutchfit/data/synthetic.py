@@ -114,3 +114,53 @@ def random_parameters(name: str, rng) -> dict:
             "Tf": tf,
         }
     raise KeyError(name)
+
+
+def synthetic_loops(
+    model,
+    params,
+    conditions,
+    steady_cycles=6,
+    ramp_cycles=2,
+    samples_per_cycle=200,
+    noise=0.0,
+    seed=0,
+):
+    """A loop-file table (``loop_id, time_s, angle_deg, torque_nm``) of a model on the rig.
+
+    ``conditions``: ``[(freq_hz, amplitude_deg, mean_deg), ...]``. Each loop ramps its
+    amplitude in and out over ``ramp_cycles`` (raised cosine) around ``steady_cycles``,
+    starts from rest, and gets Gaussian torque noise of relative size ``noise`` (of the
+    torque's standard deviation).
+    """
+    import pandas as pd
+
+    from ..simulate import simulate_path
+
+    rng = np.random.default_rng(seed)
+    frames = []
+    for i, (f, a_deg, m_deg) in enumerate(conditions, start=1):
+        n_cyc = steady_cycles + 2 * ramp_cycles
+        t = np.arange(n_cyc * samples_per_cycle + 1) / (f * samples_per_cycle)
+        env = np.ones_like(t)
+        tr = ramp_cycles / f
+        if ramp_cycles:
+            up = t < tr
+            env[up] = 0.5 - 0.5 * np.cos(np.pi * t[up] / tr)
+            down = t > t[-1] - tr
+            env[down] = 0.5 - 0.5 * np.cos(np.pi * (t[-1] - t[down]) / tr)
+        amp = float(units.deg_to_rad(a_deg))
+        theta = float(units.deg_to_rad(m_deg)) + amp * env * np.cos(2 * np.pi * f * t)
+        torque = simulate_path(model, params, t, theta, amplitude=amp)
+        torque = torque + noise * np.std(torque) * rng.standard_normal(t.size)
+        frames.append(
+            pd.DataFrame(
+                {
+                    "loop_id": i,
+                    "time_s": t,
+                    "angle_deg": units.rad_to_deg(theta),
+                    "torque_nm": torque,
+                }
+            )
+        )
+    return pd.concat(frames, ignore_index=True)

@@ -78,6 +78,26 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_fit_parser(sub)
 
+    p = sub.add_parser("simulate", help="time-domain steady loop of a fit to CSV")
+    p.add_argument("fit_file", metavar="FIT.json")
+    p.add_argument("--freq", type=float, required=True, help="Hz")
+    p.add_argument("--amplitude", type=float, required=True, help="Θ, deg")
+    p.add_argument("--mean", type=float, default=0.0, help="θm, deg")
+    p.add_argument("--cycles", type=int, default=1)
+    p.add_argument("--samples", type=int, default=1000, help="samples per cycle")
+    p.add_argument("-o", "--output", required=True, help="CSV: time_s, angle_deg, torque_nm")
+    p.add_argument("--plot", help="PNG of torque against angle")
+
+    p = sub.add_parser("validate", help="compare a fit with measured loops (or a spectrum)")
+    p.add_argument("fit_file", metavar="FIT.json")
+    p.add_argument("data", metavar="DATA.csv")
+    p.add_argument("--max-nrmse", type=float, default=None, help="default 0.05")
+    p.add_argument("--max-area-error", type=float, default=None, help="default 0.05")
+    p.add_argument("--max-storage-error", type=float, default=None, help="default 0.05")
+    p.add_argument("--lowpass", type=float, metavar="HZ")
+    p.add_argument("-o", "--output", help="CSV of the per-loop errors")
+    p.add_argument("--plot", help="PNG overlaying measured and simulated loops")
+
     p = sub.add_parser("knot", help="the knot of the ψ(f) family: of a fit, or from Eq. 8")
     p.add_argument("fit_file", nargs="?", metavar="FIT.json", help="a fit with an amplitude law")
     p.add_argument("--model", help="without FIT.json: the model (e.g. D)")
@@ -162,6 +182,74 @@ def cmd_spectra(args) -> int:
     return 0
 
 
+def cmd_simulate(args) -> int:
+    from ._files import atomic_write, check_writable
+    from .fit.result import load_fit
+    from .simulate import simulate_loop
+
+    check_writable(args.output)
+    if args.plot:
+        check_writable(args.plot)
+    fit = load_fit(args.fit_file)
+    df = simulate_loop(
+        fit,
+        args.freq,
+        args.amplitude,
+        mean_deg=args.mean,
+        cycles=args.cycles,
+        samples_per_cycle=args.samples,
+    )
+    header = (
+        f"# fit: {args.fit_file}\n# frequency_hz: {args.freq:g}\n"
+        f"# amplitude_deg: {args.amplitude:g}\n# mean_deg: {args.mean:g}\n"
+    )
+    atomic_write(args.output, header + df.to_csv(index=False, float_format="%.10g"))
+    print(f"wrote {args.output} ({len(df)} samples, {args.cycles} steady cycle(s))")
+    if args.plot:
+        from .plot import loop_plot, save_figure
+
+        save_figure(loop_plot(df), args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def cmd_validate(args) -> int:
+    from ._files import atomic_write, check_writable
+    from .data import read_data
+    from .errors import FitError
+    from .fit.result import load_fit
+    from .validate import validate
+
+    for target in (args.output, args.plot):
+        if target:
+            check_writable(target)
+    fit = load_fit(args.fit_file)
+    data = read_data(args.data, lowpass_hz=args.lowpass)
+    result = validate(
+        fit,
+        data,
+        max_nrmse=args.max_nrmse,
+        max_area_error=args.max_area_error,
+        max_storage_error=args.max_storage_error,
+    )
+    print(result.text())
+    if args.output:
+        atomic_write(args.output, result.table.to_csv(index=False, float_format="%.8g"))
+        print(f"wrote {args.output}")
+    if args.plot and result.loops:
+        from .plot import save_figure, validate_plot
+
+        save_figure(validate_plot(result), args.plot)
+        print(f"wrote {args.plot}")
+    if not result.passed:
+        raise FitError(
+            f"{args.data}: the fit does not reproduce "
+            f"{int((~result.table['passed']).sum())} of {len(result.table)} "
+            f"{'loops' if result.kind == 'loops' else 'points'}"
+        )
+    return 0
+
+
 def cmd_knot(args) -> int:
     from ._files import atomic_write, check_writable
     from .fit.cli import parse_knot
@@ -216,7 +304,13 @@ def cmd_knot(args) -> int:
     return 0
 
 
-COMMANDS = {"models": cmd_models, "spectra": cmd_spectra, "knot": cmd_knot}
+COMMANDS = {
+    "models": cmd_models,
+    "spectra": cmd_spectra,
+    "knot": cmd_knot,
+    "simulate": cmd_simulate,
+    "validate": cmd_validate,
+}
 
 
 def main(argv=None) -> int:

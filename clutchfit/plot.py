@@ -136,3 +136,40 @@ def knot_family_plot(model, params, table, parameter, knot):
     ax[1].set_ylabel(f"{parameter} (SI)")
     ax[1].grid(True, which="both", alpha=0.3)
     return fig
+
+
+def validate_plot(validation, max_panels=12):
+    """Measured (dots) and simulated (line) loops, torque against angle, one panel each."""
+    pairs = (validation.loops or [])[:max_panels]
+    n = max(len(pairs), 1)
+    cols = min(4, n)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(3.2 * cols, 2.8 * rows), squeeze=False, layout="constrained"
+    )
+    table = validation.table.set_index("loop_id")
+    for ax, (lp, sim) in zip(axes.flat, pairs):
+        s = lp.steady
+        ax.plot(units.rad_to_deg(lp.angle[s]), lp.torque[s], ".", ms=1.5, label="measured")
+        ax.plot(units.rad_to_deg(lp.angle[s]), sim[s], "-", lw=1, label="model")
+        row = table.loc[lp.loop_id]
+        flag = "ok" if row.passed else "FAIL"
+        ax.set_title(
+            f"loop {lp.loop_id}: {lp.freq_hz:.3g} Hz, NRMSE {row.nrmse:.3f} {flag}",
+            fontsize="small",
+        )
+        ax.grid(True, alpha=0.3)
+    for ax in list(axes.flat)[len(pairs) :]:
+        ax.set_axis_off()
+    axes.flat[0].legend(fontsize="x-small")
+    return fig
+
+
+def loop_plot(df):
+    """A simulated loop (DataFrame time_s, angle_deg, torque_nm): torque against angle."""
+    fig, ax = plt.subplots(figsize=(5, 4), layout="constrained")
+    ax.plot(df.angle_deg, df.torque_nm)
+    ax.set_xlabel("angle (deg)")
+    ax.set_ylabel("torque (N·m)")
+    ax.grid(True, alpha=0.3)
+    return fig

@@ -17,4 +17,9 @@ def read_data(path, **options):
         from .loops import read_loops
 
         return read_loops(path, table=table, **options)
+    given = {k: v for k, v in options.items() if v is not None}
+    if given:
+        from ..errors import OptionError
+
+        raise OptionError(f"{path}: {', '.join(given)} applies to loop files (a time_s column)")
     return read_spectrum(path, table=table)

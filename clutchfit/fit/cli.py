@@ -73,6 +73,17 @@ def add_fit_parser(sub) -> None:
         help="write a fit that did not converge (marked success: false)",
     )
     p.add_argument("--quiet", action="store_true", help="print the ranking/summary only")
+    p.add_argument(
+        "--lowpass",
+        type=float,
+        metavar="HZ",
+        help="loop files: zero-phase low-pass filter before the features (paper: 400)",
+    )
+    p.add_argument(
+        "--features-out",
+        metavar="CSV",
+        help="loop files: write the extracted spectrum (one row per loop)",
+    )
     from ..cli import _model_options
 
     _model_options(p)
@@ -134,9 +145,21 @@ def cmd_fit(args) -> int:
 
         raise unknown("model", args.model, (*MODELS, "all"))
     models = list(MODELS) if name == "ALL" else [name]
-    data = read_data(args.data)
+    data = read_data(args.data, lowpass_hz=args.lowpass)
     if hasattr(data, "to_spectrum"):
+        if args.features_out:
+            from .._files import atomic_write
+
+            check_writable(args.features_out, force=args.force)
+            atomic_write(
+                args.features_out,
+                data.features_table().to_csv(index=False, float_format="%.10g"),
+                force=args.force,
+            )
+            print(f"wrote {args.features_out} ({len(data.loops)} loops)")
         data = data.to_spectrum()
+    elif args.features_out:
+        raise OptionError("--features-out applies to loop files (a time_s column)")
     opts = _options(args)
     if "torque_at" not in opts:
         opts["torque_at"] = data.torque_at or "output"

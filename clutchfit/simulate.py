@@ -167,7 +167,7 @@ def _resolve(source, params):
     """(model, params dict, fit or None) from a FitResult, a path, a Model or a name."""
     if isinstance(source, Model):
         return source, params if params is not None else source.defaults(), None
-    if isinstance(source, str) and source.upper() in ("A", "B", "C", "D", "E"):
+    if isinstance(source, str) and source.upper() in ("A", "B", "C", "D", "E", "STATIC"):
         m = get_model(source)
         return m, params if params is not None else m.defaults(), None
     if not hasattr(source, "model"):
@@ -263,7 +263,7 @@ def simulate(
     u = np.column_stack([th, dth])
     zs = stepper.run(z, u) if stepper.n else np.zeros((th.size, 0))
     tf_, _ = play_operator(th, Tf, kf, fstate) if Tf > 0 else (0 * th, 0.0)
-    torque = (stepper.torque(zs, th, dth) + tf_)[:-1]
+    torque = (stepper.torque(zs, th, dth) + tf_ + model.network.nonlinear_torque(th, values))[:-1]
     t = h * np.arange(cycles * spc)
     return Loop(
         time=t,
@@ -346,7 +346,7 @@ def simulate_path(source, params=None, time=None, angle=None, amplitude=None):
         xs = stepper.run(stepper.consistent_state(th[0], 0.0), u)
     else:
         xs = np.zeros((th.size, 0))
-    torque = stepper.torque(xs, th, dth)
+    torque = stepper.torque(xs, th, dth) + model.network.nonlinear_torque(th, values)
     opts = model.options
     if opts.friction != "none":
         if opts.friction_law != "constant":
@@ -354,3 +354,18 @@ def simulate_path(source, params=None, time=None, angle=None, amplitude=None):
         kf = values["kf"] if opts.friction == "jenkins" else math.inf
         torque = torque + play_operator(th, values["Tf"], kf, 0.0)[0]
     return torque
+
+
+def harmonic_balance(
+    source, params=None, freq_hz=1.0, amplitude_deg=1.0, mean_deg=0.0, samples_per_cycle=4000
+) -> complex:
+    """First-harmonic stiffness k′ + i k″ (N·m/rad) of the steady time-domain loop.
+
+    The frequency view of any model, the nonlinear (static) one included, at any mean
+    angle: a numerical harmonic balance of :func:`simulate`.
+    """
+    loop = simulate(
+        source, params, freq_hz, amplitude_deg, mean_deg, samples_per_cycle=samples_per_cycle
+    )
+    k1, k2, _ = first_harmonic(loop)
+    return complex(k1, k2)

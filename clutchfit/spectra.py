@@ -25,7 +25,14 @@ CONVENTIONS = ("signed", "paper")
 
 def _resolve(fit_or_model, params):
     """(model, params dict) from a Model, a model name, or a fit result / fit file."""
-    if isinstance(fit_or_model, str) and fit_or_model.upper() in ("A", "B", "C", "D", "E"):
+    if isinstance(fit_or_model, str) and fit_or_model.upper() in (
+        "A",
+        "B",
+        "C",
+        "D",
+        "E",
+        "STATIC",
+    ):
         model = get_model(fit_or_model)
         return model, (params if params is not None else model.defaults()), None
     if isinstance(fit_or_model, Model):

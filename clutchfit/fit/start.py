@@ -46,6 +46,8 @@ def heuristic_box(model, data, name: str) -> tuple[float, float]:
         return k0 / (100 * wmax), 100 * k0 / wmin
     if prm.unit == "kg·m²":
         return k0 / (10 * wmax) ** 2, k0 / (wmin / 3) ** 2
+    if prm.unit == "rad":
+        return amin / 20, amax * 2
     return prm.min if prm.min > 0 else 1e-6, prm.max
 
 
@@ -103,7 +105,19 @@ def screen(model, data, free, fixed, lo, hi, ws, wl, seed, n_starts, n_samples=N
     """
     opts = model.options
     names = model.param_names
-    elements = [p.name for p in model.parameters if p.name not in ("Tf", "kf", *LINEAR_FRICTION)]
+    # the network is homogeneous of degree one in its springs, dashpots and inertias
+    homogeneous = ("N·m/rad", "N·m·s/rad", "kg·m²")
+    elements = [
+        p.name
+        for p in model.parameters
+        if p.name not in ("Tf", "kf", *LINEAR_FRICTION) and p.unit in homogeneous
+    ]
+    if any(
+        p.unit not in homogeneous
+        for p in model.parameters
+        if p.name not in ("Tf", "kf", *LINEAR_FRICTION)
+    ):
+        elements = []  # e.g. a transition angle: no common scale
     scale_ok = all(n in free or fixed.get(n, 0.0) == 0.0 for n in elements)
     linear = []
     if opts.friction == "coulomb" or (

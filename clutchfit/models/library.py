@@ -8,7 +8,7 @@ internal. The closed forms below are the transmitted stiffness; the registry der
 from __future__ import annotations
 
 from ..params import Parameter
-from .network import Dashpot, Inertia, Network, Spring
+from .network import Dashpot, Inertia, Network, Spring, TwoStageSpring
 
 NETWORKS: dict[str, Network] = {
     "A": Network("A", "k13 ∥ c13 (Voigt)", (Spring("k13", "1", "3"), Dashpot("c13", "1", "3"))),
@@ -51,7 +51,14 @@ NETWORKS: dict[str, Network] = {
     ),
 }
 
+STATIC = Network(
+    "static",
+    "two-stage spring (k1 up to ±θt, k2 beyond; k1 = 0: a clearance) ∥ friction",
+    (TwoStageSpring("k1", "k2", "theta_t"),),
+)
+
 FORMULAS = {
+    "static": "k2 + (k1 − k2)·(2/π)(asin u + u√(1 − u²)), u = θt/Θ (describing function)",
     "A": "k13 + iωc13",
     "B": "iωc23·k12 / (k12 − J2ω² + iωc23)",
     "C": "k12(k23 + iωc23) / (k12 + k23 − J2ω² + iωc23)",
@@ -96,13 +103,39 @@ DEFAULTS = {
     "C": {"k12": 2000.0, "k23": 2000.0, "c23": 5.0, "J2": 0.005},
     "D": {"c12": 15.0, "k23": 1200.0, "c23": 0.5, "J2": 0.02},
     "E": {"k12": 600.0, "c23": 1.5, "J2": 0.0002, "k14": 600.0, "c43": 30.0, "J4": 0.0002},
+    # a passenger-car clutch in neutral: soft first stage ±3°, main stage beyond
+    "static": {"k1": 200.0, "k2": 1163.0, "theta_t": 0.0524},
 }
 
 
 def element_parameters(network: Network, inertia: bool = True) -> list[Parameter]:
     """Parameter records of a network's elements, with the model's default values."""
     out = []
+    defaults = DEFAULTS.get(network.name, {})
     for e in network.elements:
+        if isinstance(e, TwoStageSpring):
+            out += [
+                Parameter(
+                    e.k1,
+                    defaults.get(e.k1, 100.0),
+                    0.0,
+                    1e8,
+                    "N·m/rad",
+                    "first-stage stiffness (0: a clearance)",
+                ),
+                Parameter(
+                    e.k2, defaults.get(e.k2, 1000.0), 1e-3, 1e8, "N·m/rad", "second-stage stiffness"
+                ),
+                Parameter(
+                    e.theta_t,
+                    defaults.get(e.theta_t, 0.05),
+                    1e-6,
+                    1.0,
+                    "rad",
+                    "transition angle between the stages (either side of zero)",
+                ),
+            ]
+            continue
         if isinstance(e, Inertia):
             if not inertia:
                 continue

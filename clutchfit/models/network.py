@@ -49,7 +49,50 @@ class Inertia:
     node: str
 
 
-Element = Spring | Dashpot | Inertia
+@dataclass(frozen=True)
+class TwoStageSpring:
+    r"""A memoryless two-stage spring between the input and the output nodes.
+
+    Stiffness ``k1`` up to the transition angle ``theta_t`` either side of zero, ``k2``
+    beyond; ``k1 = 0`` makes the first stage a clearance. Its frequency view is the
+    first-harmonic describing function about a zero mean,
+
+    .. math:: k' = k_2 + (k_1 - k_2)\,\tfrac{2}{\pi}\left(\arcsin u + u\sqrt{1-u^2}\right),
+              \quad u = \theta_t/\Theta < 1 \quad (k' = k_1 \text{ for } u \ge 1),
+
+    its time view the torque itself (:func:`two_stage_torque`).
+    """
+
+    k1: str
+    k2: str
+    theta_t: str
+    a: str = "1"
+    b: str = "3"
+
+    @property
+    def params(self) -> tuple[str, str, str]:
+        return (self.k1, self.k2, self.theta_t)
+
+
+def two_stage_torque(theta, k1, k2, theta_t):
+    """Torque of the two-stage spring at relative angles ``theta`` (numpy)."""
+    theta = np.asarray(theta, float)
+    mag = np.abs(theta)
+    return np.sign(theta) * np.where(mag <= theta_t, k1 * mag, k1 * theta_t + k2 * (mag - theta_t))
+
+
+def two_stage_df(k1, k2, theta_t, amp):
+    """Describing function (storage stiffness) of the two-stage spring; CasADi or numpy."""
+    if isinstance(amp, ca.SX) or isinstance(k1, ca.SX):
+        u = ca.fmin(theta_t / amp, 1.0)
+        g = (2.0 / np.pi) * (ca.asin(u) + u * ca.sqrt(ca.fmax(1.0 - u * u, 0.0)))
+        return k2 + (k1 - k2) * g
+    u = np.minimum(np.asarray(theta_t, float) / np.asarray(amp, float), 1.0)
+    g = (2.0 / np.pi) * (np.arcsin(u) + u * np.sqrt(np.maximum(1.0 - u * u, 0.0)))
+    return k2 + (k1 - k2) * g
+
+
+Element = Spring | Dashpot | Inertia | TwoStageSpring
 
 
 @dataclass(frozen=True)
@@ -90,7 +133,26 @@ class Network:
 
     def parameter_names(self, inertia: bool = True) -> list[str]:
         """Element parameter names in order; inertias only when ``inertia``."""
-        return [e.param for e in self.elements if inertia or not isinstance(e, Inertia)]
+        out = []
+        for e in self.elements:
+            if isinstance(e, TwoStageSpring):
+                out.extend(e.params)
+            elif inertia or not isinstance(e, Inertia):
+                out.append(e.param)
+        return out
+
+    def __post_init__(self):
+        for e in self.elements:
+            if isinstance(e, TwoStageSpring) and {e.a, e.b} != {self.input_node, self.output_node}:
+                raise ValueError("a two-stage spring must connect the input and output nodes")
+
+    def nonlinear_torque(self, theta1, values: dict):
+        """Torque of the memoryless nonlinear elements (between input and output)."""
+        out = np.zeros_like(np.asarray(theta1, float))
+        for e in self.elements:
+            if isinstance(e, TwoStageSpring):
+                out = out + two_stage_torque(theta1, values[e.k1], values[e.k2], values[e.theta_t])
+        return out
 
     def inertia_names(self) -> list[str]:
         return [e.param for e in self.elements if isinstance(e, Inertia)]
@@ -103,6 +165,8 @@ class Network:
         n = len(nodes)
         K, C, M = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
         for e in self.elements:
+            if isinstance(e, TwoStageSpring):
+                continue  # nonlinear: see nonlinear_torque
             if isinstance(e, Inertia):
                 M[idx[e.node], idx[e.node]] += values.get(e.param, 0.0)
                 continue
@@ -116,7 +180,7 @@ class Network:
         return K, C, M
 
     # -- frequency view -------------------------------------------------------------------
-    def condensed(self, omega, p: dict) -> tuple[tuple, tuple]:
+    def condensed(self, omega, p: dict, amp=None) -> tuple[tuple, tuple]:
         """Symbolic transmitted and driving-point stiffness as ``((re, im), (re, im))``.
 
         ``p`` maps parameter names to CasADi expressions (absent inertias count as 0).
@@ -133,6 +197,14 @@ class Network:
             Z[i][j] = (Z[i][j][0] + re, Z[i][j][1] + im)
 
         for e in self.elements:
+            if isinstance(e, TwoStageSpring):
+                keq = two_stage_df(p[e.k1], p[e.k2], p[e.theta_t], amp)
+                i, j = idx[e.a], idx[e.b]
+                add(i, i, keq, zero)
+                add(j, j, keq, zero)
+                add(i, j, -keq, zero)
+                add(j, i, -keq, zero)
+                continue
             if isinstance(e, Inertia):
                 if e.param in p:
                     k = idx[e.node]

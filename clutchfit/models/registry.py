@@ -11,10 +11,11 @@ import numpy as np
 from ..errors import OptionError, unknown
 from ..params import Parameter
 from . import friction as fr
-from .library import FORMULAS, FRICTION_PARAMS, NETWORKS, element_parameters
+from .library import FORMULAS, FRICTION_PARAMS, NETWORKS, STATIC, element_parameters
 from .network import Network
 
-MODEL_NAMES = tuple(NETWORKS)
+MODEL_NAMES = tuple(NETWORKS)  # the paper's dynamic models A–E
+ALL_MODELS = (*MODEL_NAMES, "static")
 TORQUE_AT = ("output", "input")
 OPTIONS = ("friction", "inertia", "torque_at", "friction_storage", "friction_law")
 
@@ -186,7 +187,7 @@ def _build_function(network: Network, options: ModelOptions) -> ca.Function:
     amp = ca.SX.sym("amp")
     p = ca.SX.sym("p", len(names))
     sym = {n: p[i] for i, n in enumerate(names)}
-    (t_re, t_im), (d_re, d_im) = network.condensed(omega, sym)
+    (t_re, t_im), (d_re, d_im) = network.condensed(omega, sym, amp)
     if options.friction == "none":
         f_re, f_im = ca.SX(0), ca.SX(0)
     else:
@@ -247,8 +248,8 @@ def get_model(name: str, **options) -> Model:
 
     Parameters
     ----------
-    name : {"A", "B", "C", "D", "E"}
-        The paper's model (Table 1).
+    name : {"A", "B", "C", "D", "E", "static"}
+        The paper's model (Table 1), or the static two-stage clutch (§1.5 of the design).
     friction : {"coulomb", "jenkins", "none"}, default "coulomb"
     inertia : bool, default True
         Keep the internal inertias (J2, J4) as parameters; False makes the nodes massless.
@@ -261,9 +262,10 @@ def get_model(name: str, **options) -> Model:
         Slip torque constant or growing with Θ²ω² (paper §6.1; "centrifugal" is the paper's
         form, "centrifugal-torque" the dimensionally consistent one).
     """
-    key = str(name).upper() if isinstance(name, str) else name
-    if key not in NETWORKS:
-        raise unknown("model", name, MODEL_NAMES)
+    key = str(name)
+    key = key.lower() if key.lower() == "static" else key.upper()
+    if key not in NETWORKS and key != "static":
+        raise unknown("model", name, ALL_MODELS)
     for opt, value in options.items():
         if opt not in OPTIONS:
             raise unknown("model option", opt, OPTIONS)
@@ -274,4 +276,4 @@ def get_model(name: str, **options) -> Model:
     opts = ModelOptions(**options)
     if opts.friction == "none" and opts.friction_law != "constant":
         raise OptionError("friction_law needs a friction element (friction='coulomb' or 'jenkins')")
-    return Model(NETWORKS[key], opts)
+    return Model(STATIC if key == "static" else NETWORKS[key], opts)

@@ -150,8 +150,14 @@ def validate_plot(validation, max_panels=12):
     table = validation.table.set_index("loop_id")
     for ax, (lp, sim) in zip(axes.flat, pairs):
         s = lp.steady
-        ax.plot(units.rad_to_deg(lp.angle[s]), lp.torque[s], ".", ms=1.5, label="measured")
-        ax.plot(units.rad_to_deg(lp.angle[s]), sim[s], "-", lw=1, label="model")
+        if validation.translational:
+            x, xlabel, ylabel = lp.angle[s] * 1e3, "displacement (mm)", "force (N)"
+        else:
+            x, xlabel, ylabel = units.rad_to_deg(lp.angle[s]), "angle (deg)", "torque (N·m)"
+        ax.plot(x, lp.torque[s], ".", ms=1.5, label="measured")
+        ax.plot(x, sim[s], "-", lw=1, label="model")
+        ax.set_xlabel(xlabel, fontsize="small")
+        ax.set_ylabel(ylabel, fontsize="small")
         row = table.loc[lp.loop_id]
         flag = "ok" if row.passed else "FAIL"
         ax.set_title(

@@ -29,7 +29,7 @@ from scipy.signal import lfilter
 from . import units
 from .errors import OptionError
 from .models import Model, get_model
-from .models.friction import play_operator, slip_torque
+from .models.friction import backlash_jenkins_torque, play_operator, slip_torque
 
 
 @dataclass
@@ -226,7 +226,15 @@ def simulate(
             Tf = slip_torque(Tf, values["muf_m_R"], amp, w)
         elif opts.friction_law == "centrifugal-torque":
             Tf = slip_torque(Tf, values["muf_m_R2"], amp, w)
-        kf = values["kf"] if opts.friction == "jenkins" else math.inf
+        kf = values["kf"] if opts.friction in ("jenkins", "backlash") else math.inf
+    gap = values.get("gap", 0.0) if opts.friction == "backlash" else None
+
+    def friction_torque(path, state):
+        if Tf <= 0:
+            return 0.0 * path, state
+        if gap is not None:
+            return backlash_jenkins_torque(path, Tf, kf, gap, state)
+        return play_operator(path, Tf, kf, 0.0 if state is None else state)
 
     # the input repeats exactly from one sampled cycle to the next, so the trapezoidal
     # steps of one cycle compose into a cycle map z -> P z + g (exact, not an approximation)
@@ -252,17 +260,15 @@ def simulate(
         else:
             z = np.linalg.solve(np.eye(P.shape[0]) - P, g)
     # friction: a play operator on θ1 from rest, steady after its first reversal
-    fstate = 0.0
-    if Tf > 0:
-        _, fstate = play_operator(th1, Tf, kf, 0.0)
-        _, fstate = play_operator(th1, Tf, kf, fstate)
+    _, fstate = friction_torque(th1, None)
+    _, fstate = friction_torque(th1, fstate)
     done = max(done, 2)
     # the steady cycles to return
     ph = w * h * np.arange(cycles * spc + 1)
     th, dth = mean + amp * np.cos(ph), -amp * w * np.sin(ph)
     u = np.column_stack([th, dth])
     zs = stepper.run(z, u) if stepper.n else np.zeros((th.size, 0))
-    tf_, _ = play_operator(th, Tf, kf, fstate) if Tf > 0 else (0 * th, 0.0)
+    tf_, _ = friction_torque(th, fstate)
     torque = (stepper.torque(zs, th, dth) + tf_ + model.network.nonlinear_torque(th, values))[:-1]
     t = h * np.arange(cycles * spc)
     return Loop(
@@ -333,8 +339,8 @@ def simulate_path(source, params=None, time=None, angle=None, amplitude=None):
     t = np.asarray(time, float)
     th = np.asarray(angle, float)
     h = float(np.median(np.diff(t)))
-    if np.max(np.abs(np.diff(t) - h)) > 1e-6 * h:
-        raise OptionError("simulate_path needs uniformly sampled time")
+    if np.max(np.abs(np.diff(t) - h)) > 1e-2 * h:
+        raise OptionError("simulate_path needs uniformly sampled time (resample the record)")
     amp = float(amplitude) if amplitude is not None else 0.5 * float(np.ptp(th))
     if fit is not None and getattr(fit, "amplitude_law", None) is not None:
         vec = fit.param_matrix(np.array([amp]), values)[:, 0]
@@ -351,8 +357,11 @@ def simulate_path(source, params=None, time=None, angle=None, amplitude=None):
     if opts.friction != "none":
         if opts.friction_law != "constant":
             raise OptionError("simulate_path: a frequency-dependent slip torque needs a harmonic")
-        kf = values["kf"] if opts.friction == "jenkins" else math.inf
-        torque = torque + play_operator(th, values["Tf"], kf, 0.0)[0]
+        kf = values["kf"] if opts.friction in ("jenkins", "backlash") else math.inf
+        if opts.friction == "backlash":
+            torque = torque + backlash_jenkins_torque(th, values["Tf"], kf, values["gap"])[0]
+        else:
+            torque = torque + play_operator(th, values["Tf"], kf, 0.0)[0]
     return torque
 
 

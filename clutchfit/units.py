@@ -117,3 +117,21 @@ def param_to_display(value: float, unit: str) -> tuple[float, str]:
     """A parameter value in SI -> (value, unit) in display units (N·m/deg, ...)."""
     label, factor = PARAM_DISPLAY.get(unit, (unit, 1.0))
     return value * factor, label
+
+
+# A translational rig (force against displacement) uses the same core: its SI units stand
+# where the rotational ones do.
+TRANSLATIONAL = {
+    "N·m/rad": "N/m",
+    "N·m·s/rad": "N·s/m",
+    "kg·m²": "kg",
+    "N·m": "N",
+    "rad": "m",
+    "kg·m": "kg",
+    "kg·m²/rad": "kg",
+}
+
+
+def unit_label(unit: str, kind: str = "rotational") -> str:
+    """The SI unit label of a parameter for a rotational or translational rig."""
+    return TRANSLATIONAL.get(unit, unit) if kind == "translational" else unit

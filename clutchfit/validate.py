@@ -29,6 +29,7 @@ class Validation:
     thresholds: dict
     kind: str
     loops: list | None = None  # (loop, simulated torque) for plotting
+    translational: bool = False
 
     @property
     def passed(self) -> bool:
@@ -94,7 +95,7 @@ def _validate_loops(fit, loops: LoopSet, th) -> Validation:
             }
         )
         pairs.append((lp, sim))
-    return Validation(pd.DataFrame(rows), th, "loops", pairs)
+    return Validation(pd.DataFrame(rows), th, "loops", pairs, loops.translational)
 
 
 def _validate_spectrum(fit, data: Spectrum, th) -> Validation:

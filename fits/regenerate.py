@@ -36,6 +36,17 @@ JOBS = [
             "free",
         ],
     ),
+    (
+        "fits/friction_damper_loops_static.json",
+        [
+            "fit",
+            "datasets/friction_damper_loops.csv",
+            "--model",
+            "static",
+            "--friction",
+            "backlash",
+        ],
+    ),
 ]
 
 

@@ -14,7 +14,7 @@ MODELS = ("A", "B", "C", "D", "E")
 def add_fit_parser(sub) -> None:
     p = sub.add_parser("fit", help="fit a model to spectrum or loop data (the main job)")
     p.add_argument("data", metavar="DATA.csv", help="spectrum or loop file")
-    p.add_argument("--model", default="E", help="A | B | C | D | E | all (default E)")
+    p.add_argument("--model", default="E", help="A | B | C | D | E | static | all (A–E; default E)")
     p.add_argument(
         "-o",
         "--output",
@@ -139,11 +139,11 @@ def cmd_fit(args) -> int:
     from ..models import get_model
     from .core import fit
 
-    name = args.model.upper()
-    if name != "ALL" and name not in MODELS:
+    name = "static" if args.model.lower() == "static" else args.model.upper()
+    if name != "ALL" and name not in (*MODELS, "static"):
         from ..errors import unknown
 
-        raise unknown("model", args.model, (*MODELS, "all"))
+        raise unknown("model", args.model, (*MODELS, "static", "all"))
     models = list(MODELS) if name == "ALL" else [name]
     data = read_data(args.data, lowpass_hz=args.lowpass)
     if hasattr(data, "to_spectrum"):

@@ -478,13 +478,18 @@ def fit(
     J = np.asarray(problem.jacobian(x_best, p))
     n_res, k = r.size, len(x_names)
     A = np.asarray(problem.constraints(x_best, p)[1]) if problem.n_g else np.zeros((0, k))
-    Z = linalg.null_space(A) if problem.n_g else np.eye(k)
+    Z = linalg.null_space(A) if problem.n_g and np.all(np.isfinite(A)) else np.eye(k)
     k_eff = Z.shape[1]
     dof = max(n_res - k_eff, 1)
     rss = float(r @ r)
     s2 = rss / dof
     H = Z.T @ J.T @ J @ Z
-    cov_x = s2 * Z @ np.linalg.pinv(H, rcond=1e-13) @ Z.T
+    try:
+        if not np.all(np.isfinite(H)):
+            raise np.linalg.LinAlgError("non-finite Jacobian")
+        cov_x = s2 * Z @ np.linalg.pinv(H, rcond=1e-13) @ Z.T
+    except np.linalg.LinAlgError:
+        cov_x = np.full((k, k), np.nan)
     scale = np.array([1.0 if i in lin else est[n] for i, n in enumerate(x_names)])
     cov = cov_x * np.outer(scale, scale)
     se = np.sqrt(np.clip(np.diag(cov), 0, None))
@@ -526,6 +531,7 @@ def fit(
         g = np.asarray(problem.constraints(x_best, p)[0]).ravel()
         knot_out["max_relative_miss"] = float(np.max(np.abs(g)))
 
+    kind = data.metadata.get("kind", "rotational")
     rs, rl = r[: data.n_points], r[data.n_points :]
     metrics = {
         "cost": 0.5 * rss,
@@ -580,13 +586,14 @@ def fit(
             "name": Path(data.path).name if data.path else None,
             "sha256": data.sha256 or _hash_arrays(data),
             "n_points": data.n_points,
+            "kind": kind,
             "amplitudes_deg": sorted({round(float(a), 9) for a in deg_levels}),
         },
         success=success,
         message=message,
         version=__version__,
         estimates=est,
-        units={n: u for n, u in zip(x_names, x_units)},
+        units={n: units.unit_label(u, kind) for n, u in zip(x_names, x_units)},
         amplitude_law=law,
         amplitude_stderr=law_stderr,
         knot=knot_out,

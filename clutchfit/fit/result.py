@@ -145,10 +145,17 @@ class FitResult:
             f"{'95 % interval':>28}   {'display':>14}",
         ]
         law = self.amplitude_law
+        kind = self.data.get("kind", "rotational")
+
+        def display(v, unit):
+            if kind == "translational":
+                return v, units.unit_label(unit, kind)
+            return units.param_to_display(v, unit)
+
         for name in self.free:
             v = self.estimates[name]
             unit = self.units[name]
-            dv, du = units.param_to_display(v, unit)
+            dv, du = display(v, unit)
             se = self.stderr.get(name)
             lo, hi = self.ci95.get(name) or (math.nan, math.nan)
             flag = "" if self.identifiable.get(name, True) else "  (not identifiable)"
@@ -160,8 +167,8 @@ class FitResult:
             if name in self.free or (law is not None and name == law.parameter):
                 continue
             v = self.params[name]
-            unit = self.model.parameter(name).unit
-            dv, du = units.param_to_display(v, unit)
+            unit = units.unit_label(self.model.parameter(name).unit, kind)
+            dv, du = display(v, unit)
             lines.append(
                 f"    {name:<11}{v:>14.6g} {unit:<10}{'(fixed)':>12}{'':>31}{dv:>10.5g} {du}"
             )
@@ -202,7 +209,7 @@ class FitResult:
             free = name in self.free
             params[name] = {
                 "value": self.params[name],
-                "unit": prm.unit,
+                "unit": units.unit_label(prm.unit, self.data.get("kind", "rotational")),
                 "stderr": self.stderr.get(name) if free else None,
                 "ci95": list(self.ci95[name]) if free and self.ci95.get(name) else None,
                 "fixed": not free and name != law_param,

@@ -75,6 +75,9 @@ _KINDS = {
 FRICTION_PARAMS = {
     "Tf": Parameter("Tf", 2.865, 0.0, 1e5, "N·m", "slip torque of the dry-friction element"),
     "kf": Parameter("kf", 2.0e5, 1e-2, 1e10, "N·m/rad", "shear stiffness of the friction element"),
+    "gap": Parameter(
+        "gap", 1e-3, 0.0, 1.0, "rad", "backlash half-width in series with the friction element"
+    ),
     "muf_m_R": Parameter(
         "muf_m_R",
         0.007,

@@ -84,9 +84,10 @@ def two_stage_torque(theta, k1, k2, theta_t):
 def two_stage_df(k1, k2, theta_t, amp):
     """Describing function (storage stiffness) of the two-stage spring; CasADi or numpy."""
     if isinstance(amp, ca.SX) or isinstance(k1, ca.SX):
-        u = ca.fmin(theta_t / amp, 1.0)
-        g = (2.0 / np.pi) * (ca.asin(u) + u * ca.sqrt(ca.fmax(1.0 - u * u, 0.0)))
-        return k2 + (k1 - k2) * g
+        u = theta_t / amp
+        us = ca.fmin(u, 1.0 - 1e-9)  # keeps asin' and sqrt' finite in the unused branch
+        g = (2.0 / np.pi) * (ca.asin(us) + us * ca.sqrt(1.0 - us * us))
+        return ca.if_else(u < 1.0, k2 + (k1 - k2) * g, k1)
     u = np.minimum(np.asarray(theta_t, float) / np.asarray(amp, float), 1.0)
     g = (2.0 / np.pi) * (np.arcsin(u) + u * np.sqrt(np.maximum(1.0 - u * u, 0.0)))
     return k2 + (k1 - k2) * g

@@ -49,8 +49,10 @@ class Model:
         params = element_parameters(network, inertia=options.inertia)
         if options.friction != "none":
             params.append(FRICTION_PARAMS["Tf"])
-            if options.friction == "jenkins":
+            if options.friction in ("jenkins", "backlash"):
                 params.append(FRICTION_PARAMS["kf"])
+            if options.friction == "backlash":
+                params.append(FRICTION_PARAMS["gap"])
             if options.friction_law == "centrifugal":
                 params.append(FRICTION_PARAMS["muf_m_R"])
             elif options.friction_law == "centrifugal-torque":
@@ -177,8 +179,10 @@ def _build_function(network: Network, options: ModelOptions) -> ca.Function:
     names = [p.name for p in model_params]
     if options.friction != "none":
         names.append("Tf")
-        if options.friction == "jenkins":
+        if options.friction in ("jenkins", "backlash"):
             names.append("kf")
+        if options.friction == "backlash":
+            names.append("gap")
         if options.friction_law == "centrifugal":
             names.append("muf_m_R")
         elif options.friction_law == "centrifugal-torque":
@@ -196,10 +200,14 @@ def _build_function(network: Network, options: ModelOptions) -> ca.Function:
             Tf = fr.slip_torque(Tf, sym["muf_m_R"], amp, omega)
         elif options.friction_law == "centrifugal-torque":
             Tf = fr.slip_torque(Tf, sym["muf_m_R2"], amp, omega)
-        kf = sym["kf"] if options.friction == "jenkins" else None
-        f_re, f_im = fr.describing_function_sx(
-            Tf, kf, amp, storage=options.friction_storage == "describing"
-        )
+        storage = options.friction_storage == "describing"
+        if options.friction == "backlash":
+            f_re, f_im = fr.describing_function_backlash(
+                Tf, sym["kf"], sym["gap"], amp, storage=storage, sx=True
+            )
+        else:
+            kf = sym["kf"] if options.friction == "jenkins" else None
+            f_re, f_im = fr.describing_function_sx(Tf, kf, amp, storage=storage)
     outs = [ca.SX(x) if not isinstance(x, ca.SX) else x for x in (t_re, t_im, d_re, d_im)]
     return ca.Function(
         f"k_{network.name}",
@@ -250,7 +258,8 @@ def get_model(name: str, **options) -> Model:
     ----------
     name : {"A", "B", "C", "D", "E", "static"}
         The paper's model (Table 1), or the static two-stage clutch (§1.5 of the design).
-    friction : {"coulomb", "jenkins", "none"}, default "coulomb"
+    friction : {"coulomb", "jenkins", "backlash", "none"}, default "coulomb"
+        ``backlash``: a Jenkins element behind a gap of half-width ``gap``.
     inertia : bool, default True
         Keep the internal inertias (J2, J4) as parameters; False makes the nodes massless.
     torque_at : {"output", "input"}, default "output"

@@ -39,8 +39,19 @@ def test_features_match_the_frequency_view(loop_file):
 
 def test_fit_from_loops_recovers_parameters(loop_file, run_cli, tmp_path):
     out, feats = tmp_path / "c.json", tmp_path / "features.csv"
-    r = run_cli("fit", loop_file, "--model", "C", "--friction", "jenkins", "-o", out,
-                "--features-out", feats, "--quiet")
+    r = run_cli(
+        "fit",
+        loop_file,
+        "--model",
+        "C",
+        "--friction",
+        "jenkins",
+        "-o",
+        out,
+        "--features-out",
+        feats,
+        "--quiet",
+    )
     assert r.status == 0, r
     truth = cf.get_model("C", friction="jenkins").defaults()
     d = json.loads(out.read_text())
@@ -55,8 +66,12 @@ def test_fit_from_loops_recovers_parameters(loop_file, run_cli, tmp_path):
 
 def test_validate_passes_own_model_and_fails_wrong_one(loop_file, run_cli, tmp_path):
     good, bad = tmp_path / "good.json", tmp_path / "bad.json"
-    assert run_cli("fit", loop_file, "--model", "C", "--friction", "jenkins", "-o", good,
-                   "--quiet").status == 0
+    assert (
+        run_cli(
+            "fit", loop_file, "--model", "C", "--friction", "jenkins", "-o", good, "--quiet"
+        ).status
+        == 0
+    )
     assert run_cli("fit", loop_file, "--model", "A", "-o", bad, "--quiet").status == 0
     png, csv = tmp_path / "v.png", tmp_path / "v.csv"
     r = run_cli("validate", good, loop_file, "--plot", png, "-o", csv)
@@ -73,8 +88,20 @@ def test_simulate_cli(run_cli, tmp_path, loop_file):
     fit = tmp_path / "c.json"
     run_cli("fit", loop_file, "--model", "C", "--friction", "jenkins", "-o", fit, "--quiet")
     out = tmp_path / "loop.csv"
-    r = run_cli("simulate", fit, "--freq", "50", "--amplitude", "1", "--mean", "3", "-o", out,
-                "--plot", tmp_path / "loop.png")
+    r = run_cli(
+        "simulate",
+        fit,
+        "--freq",
+        "50",
+        "--amplitude",
+        "1",
+        "--mean",
+        "3",
+        "-o",
+        out,
+        "--plot",
+        tmp_path / "loop.png",
+    )
     assert r.status == 0, r
     df = pd.read_csv(out, comment="#")
     res = cf.load_fit(fit)
@@ -94,12 +121,15 @@ def _loop_csv(tmp_path, t, angle, torque=None, name="bad.csv"):
     return p
 
 
-@pytest.mark.parametrize("case, message", [
-    ("nonmonotone", "time does not increase"),
-    ("short", "no whole cycle"),
-    ("constant", "the angle is constant"),
-    ("notorque", "missing column for torque"),
-])
+@pytest.mark.parametrize(
+    "case, message",
+    [
+        ("nonmonotone", "time does not increase"),
+        ("short", "no whole cycle"),
+        ("constant", "the angle is constant"),
+        ("notorque", "missing column for torque"),
+    ],
+)
 def test_bad_loop_files(run_cli, tmp_path, case, message):
     t = np.linspace(0, 1, 400)
     angle = np.cos(2 * np.pi * 5 * t)

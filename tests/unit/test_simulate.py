@@ -28,7 +28,7 @@ def test_steady_loop_matches_frequency_view(name, friction, inertia):
     assert k1 == pytest.approx(k.real, rel=RTOL)
     assert k2 == pytest.approx(k.imag, rel=RTOL)
     th = np.radians(a_deg)
-    ve = (k - (model.evaluate(2 * np.pi * f, th, model.param_vector(p))["friction"][0]))
+    ve = k - (model.evaluate(2 * np.pi * f, th, model.param_vector(p))["friction"][0])
     fric = 0.0
     if friction != "none":
         fric = energy_per_cycle(p["Tf"], p.get("kf", np.inf), th)

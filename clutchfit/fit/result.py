@@ -135,7 +135,8 @@ class FitResult:
             f"    data: {self.data.get('path')} ({self.data.get('n_points')} points)",
             f"    starts: {self.solver.get('starts')}, reached best: "
             f"{self.solver.get('starts_at_best')}, iterations at best: "
-            f"{self.solver.get('iterations')}, time {self.solver.get('time_s', 0):.3f} s",
+            f"{self.solver.get('iterations')}"
+            + (f", time {self.solver['time_s']:.3f} s" if "time_s" in self.solver else ""),
             f"    cost: {self.metrics['cost']:.6g}, AIC: {self.metrics['aic']:.2f}, "
             f"BIC: {self.metrics['bic']:.2f}",
             f"    rms weighted residual: k′ {self.metrics['rms_storage']:.4g}, "

@@ -37,7 +37,8 @@ def test_steady_loop_matches_frequency_view(name, friction, inertia):
 
 def three_state(theta, Tf, kf):
     """The paper's §3.2 logic written out: stick, positive slip, negative slip."""
-    state, theta_f = "stick", theta[0]  # relaxed at the first sample
+    state, theta_f = "stick", theta[0]  # slider position; relaxed at the first sample
+    previous = theta[0]
     out = []
     for th in theta:
         T = kf * (th - theta_f)
@@ -46,16 +47,16 @@ def three_state(theta, Tf, kf):
                 state = "positive"
             elif T < -Tf:
                 state = "negative"
-        elif state == "positive" and th < out_prev_theta:
+        elif state == "positive" and th < previous:
             state = "stick"
-        elif state == "negative" and th > out_prev_theta:
+        elif state == "negative" and th > previous:
             state = "stick"
         if state == "positive":
             theta_f = th - Tf / kf
         elif state == "negative":
             theta_f = th + Tf / kf
         out.append(kf * (th - theta_f))
-        out_prev_theta = th  # noqa: F841 - read on the next sample
+        previous = th
     return np.array(out)
 
 

@@ -118,10 +118,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_models(args) -> int:
-    from .models import MODEL_NAMES, get_model
+    from .models import get_model
     from .models.library import FRICTION_PARAMS
+    from .models.registry import ALL_MODELS
 
-    names = [args.name] if args.name else list(MODEL_NAMES)
+    names = [args.name] if args.name else list(ALL_MODELS)
     for name in names:
         m = get_model(name, friction="none")
         print(f"Model {m.name}: {m.network.structure}")
@@ -132,7 +133,7 @@ def cmd_models(args) -> int:
                 f"  (default {prm.value:g})"
             )
         print()
-    print("Friction element (--friction coulomb|jenkins), in parallel between nodes 1 and 3:")
+    print("Friction element (--friction coulomb|jenkins|backlash), between nodes 1 and 3:")
     for prm in FRICTION_PARAMS.values():
         print(f"  {prm.name:<8} [{prm.unit}]  {prm.description}")
     return 0

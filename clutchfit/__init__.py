@@ -6,7 +6,7 @@ Applied Acoustics 60 (2000) 399–424.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import fit
+from . import export, fit
 from .data import read_data
 from .errors import ClutchfitError, FitError, InputError, OptionError
 from .fit import FitResult, load_fit
@@ -30,6 +30,7 @@ __all__ = [
     "Spectra",
     "__version__",
     "dynamic_stiffness",
+    "export",
     "fit",
     "get_model",
     "load_fit",

@@ -98,6 +98,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", help="CSV of the per-loop errors")
     p.add_argument("--plot", help="PNG overlaying measured and simulated loops")
 
+    p = sub.add_parser("export", help="a fit to JSON, a CSV table, or an FMI 2.0 FMU")
+    p.add_argument("fit_file", metavar="FIT.json")
+    p.add_argument("--format", required=True, help="json | csv | fmu")
+    p.add_argument("-o", "--output", required=True)
+    p.add_argument("--freq", default="1:200:100:log", help="csv: Hz grid")
+    p.add_argument("--amplitude", default=None, help="csv: deg (default: the fit's levels)")
+    p.add_argument("--internal-step", type=float, default=1e-4, help="fmu: seconds")
+    p.add_argument("--force", action="store_true", help="overwrite an existing file")
+
     p = sub.add_parser("knot", help="the knot of the ψ(f) family: of a fit, or from Eq. 8")
     p.add_argument("fit_file", nargs="?", metavar="FIT.json", help="a fit with an amplitude law")
     p.add_argument("--model", help="without FIT.json: the model (e.g. D)")
@@ -251,6 +260,29 @@ def cmd_validate(args) -> int:
     return 0
 
 
+def cmd_export(args) -> int:
+    from ._files import check_writable
+    from .export import export, load_checked
+    from .params import parse_grid
+
+    check_writable(args.output, force=args.force)
+    fit = load_checked(args.fit_file)
+    freq = parse_grid(args.freq, "--freq")
+    amp = parse_grid(args.amplitude, "--amplitude") if args.amplitude else None
+    out = export(
+        fit,
+        args.output,
+        args.format,
+        source=args.fit_file,
+        freq_hz=freq,
+        amplitude_deg=amp,
+        internal_step=args.internal_step,
+        force=args.force,
+    )
+    print(f"wrote {out}")
+    return 0
+
+
 def cmd_knot(args) -> int:
     from ._files import atomic_write, check_writable
     from .fit.cli import parse_knot
@@ -311,6 +343,7 @@ COMMANDS = {
     "knot": cmd_knot,
     "simulate": cmd_simulate,
     "validate": cmd_validate,
+    "export": cmd_export,
 }
 
 

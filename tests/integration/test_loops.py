@@ -64,6 +64,17 @@ def test_fit_from_loops_recovers_parameters(loop_file, run_cli, tmp_path):
     assert spec.n_points == 10
 
 
+def test_lowpass_keeps_the_features(loop_file, tmp_path):
+    """The paper's 400 Hz low-pass: a zero-phase filter leaves loops well below it alone."""
+    raw = cf.read_data(loop_file).features_table()
+    filtered = cf.read_data(loop_file, lowpass_hz=400.0).features_table()
+    low = raw.frequency_hz <= 50
+    for col in ("storage_stiffness_nm_per_deg", "energy_per_cycle_nm_rad"):
+        np.testing.assert_allclose(filtered[col][low], raw[col][low], rtol=5e-3)
+    with pytest.raises(cf.OptionError, match="Nyquist"):
+        cf.read_data(loop_file, lowpass_hz=1e6)
+
+
 def test_validate_passes_own_model_and_fails_wrong_one(loop_file, run_cli, tmp_path):
     good, bad = tmp_path / "good.json", tmp_path / "bad.json"
     assert (

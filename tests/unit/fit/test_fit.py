@@ -132,3 +132,22 @@ def test_too_few_points_and_bad_options():
         cf.fit(big, "E", fix={"J5": 0.0})
     with pytest.raises(OptionError, match="need 0 < min < max"):
         cf.fit(big, "E", bounds={"c23": (4.0, 1.0)})
+
+
+def test_gauss_newton_hessian_reaches_the_same_optimum():
+    data = synthetic_spectrum(cf.get_model("D"), TRUTH["D"], FREQ, AMPS, noise=0.01, seed=8)
+    exact = cf.fit(data, "D")
+    gn = cf.fit(data, "D", hessian="gauss-newton")
+    assert gn.success and gn.solver["hessian"] == "gauss-newton"
+    assert gn.metrics["cost"] == pytest.approx(exact.metrics["cost"], rel=1e-8)
+    for n in exact.params:
+        assert gn.params[n] == pytest.approx(exact.params[n], rel=1e-5)
+
+
+def test_written_fits_match_the_schema(tmp_path):
+    from clutchfit.export import schema_errors
+
+    for name in cf.MODEL_NAMES:
+        data = synthetic_spectrum(cf.get_model(name), TRUTH[name], FREQ, AMPS, noise=0.01)
+        path = cf.fit(data, name, starts=8).to_json(tmp_path / f"{name}.json")
+        assert schema_errors(json.loads(path.read_text())) == []

@@ -215,7 +215,7 @@ def simulate(
     if fit is not None and getattr(fit, "amplitude_law", None) is not None:
         vec = fit.param_matrix(np.array([amp]), values)[:, 0]
         values = dict(zip(model.param_names, vec))
-    period = 2 * math.pi / w
+    period = 1.0 / float(freq_hz)
     h = period / spc
     stepper = NetworkStepper(model, values, h)
     opts = model.options
@@ -286,7 +286,7 @@ def simulate(
 def first_harmonic(loop: Loop):
     """(k′, k″, mean torque) of a loop over its whole cycles (N·m/rad, N·m)."""
     n = loop.time.size
-    ph = 2 * math.pi * loop.freq_hz * loop.time
+    ph = units.hz_to_rad_s(loop.freq_hz) * loop.time
     c, s = np.cos(ph), np.sin(ph)
     a = 2.0 / n * np.sum(loop.torque * c)
     b = 2.0 / n * np.sum(loop.torque * s)

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from . import units
 from .data.loops import LoopSet, _harmonic
 from .data.spectrum import Spectrum
 from .simulate import simulate_path
@@ -65,7 +66,7 @@ def _validate_loops(fit, loops: LoopSet, th) -> Validation:
         sim = simulate_path(fit, None, lp.time, lp.angle, amplitude=lp.amplitude)
         s = lp.steady
         t, ang, meas, simu = lp.time[s], lp.angle[s], lp.torque[s], sim[s]
-        w = 2 * np.pi * lp.freq_hz
+        w = float(units.hz_to_rad_s(lp.freq_hz))
         nrmse = float(np.sqrt(np.mean((simu - meas) ** 2)) / np.std(meas))
         _, a_th = _harmonic(t, ang, w)
         _, a_sim = _harmonic(t, simu, w)

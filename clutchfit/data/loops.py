@@ -142,7 +142,7 @@ def estimate_frequency(t, x) -> float:
     df = freqs[1] - freqs[0]
 
     def rss(f):  # residual of the best sine of frequency f
-        w = 2 * math.pi * f
+        w = float(units.hz_to_rad_s(f))
         basis = np.column_stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)])
         coef, *_ = np.linalg.lstsq(basis, x, rcond=None)
         r = x - basis @ coef
@@ -191,7 +191,7 @@ def analyse(loop: MeasuredLoop, table: Table, steady_tol=0.03, lowpass_hz=None):
         if abs(f_new - f) <= 1e-9 * f:
             break
         f = f_new
-    w = 2 * math.pi * f
+    w = float(units.hz_to_rad_s(f))
     ts, ths, tqs = t[i0:i1], th[i0:i1], tq[i0:i1]
     m_th, a_th = _harmonic(ts, ths, w)
     m_tq, a_tq = _harmonic(ts, tqs, w)
@@ -217,7 +217,7 @@ def analyse(loop: MeasuredLoop, table: Table, steady_tol=0.03, lowpass_hz=None):
 
 def _steady_cycles(loop, t, th, f, steady_tol, where):
     """(first sample, end sample, cycles) of the longest run of steady whole cycles."""
-    w = 2 * math.pi * f
+    w = float(units.hz_to_rad_s(f))
     period = 1.0 / f
     _, a_all = _harmonic(t, th, w)
     t0 = t[0] + ((-np.angle(a_all)) / w) % period  # first time of phase 0 (angle max)

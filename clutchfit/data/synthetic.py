@@ -150,7 +150,7 @@ def synthetic_loops(
             down = t > t[-1] - tr
             env[down] = 0.5 - 0.5 * np.cos(np.pi * (t[-1] - t[down]) / tr)
         amp = float(units.deg_to_rad(a_deg))
-        theta = float(units.deg_to_rad(m_deg)) + amp * env * np.cos(2 * np.pi * f * t)
+        theta = float(units.deg_to_rad(m_deg)) + amp * env * np.cos(units.hz_to_rad_s(f) * t)
         torque = simulate_path(model, params, t, theta, amplitude=amp)
         torque = torque + noise * np.std(torque) * rng.standard_normal(t.size)
         frames.append(

@@ -18,7 +18,7 @@ from ..models import Model, get_model
 from ..models.amplitude import LAWS, AmplitudeLaw, psi_crossings
 from . import start as st
 from .explore import batched_lm
-from .nlp import HESSIANS, Layout, get_problem
+from .nlp import HESSIANS, Layout, get_problem, level_vector
 from .result import FitResult
 
 SUCCESS_STATUS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
@@ -417,7 +417,7 @@ def fit(
     if not polish:
         polish = [X[order[0]]]
     if knot_mode == "free":
-        knots = _knot_candidates(m, rows, polish[0], fixed_vals, levels, theta_ref, data)
+        knots = _knot_candidates(m, layout, polish[0], fixed_vals, data)
         polish = [
             np.concatenate([x0, np.clip(np.log(kn), lbx[-2:], ubx[-2:])])
             for x0 in polish[:2]
@@ -600,29 +600,14 @@ def fit(
     )
 
 
-def _level_params(rows, x, fixed, level, level_amp, theta_ref):
-    """Numeric parameter vector at one amplitude level (mirror of nlp.level_vector)."""
-    out = []
-    for kind, ref in rows:
-        if kind == "free":
-            out.append(math.exp(x[ref]))
-        elif kind == "fixed":
-            out.append(fixed[ref])
-        elif kind == "levels":
-            out.append(math.exp(x[ref[level]]))
-        else:
-            out.append(math.exp(x[ref[0]] + x[ref[1]] * math.log(level_amp / theta_ref)))
-    return np.array(out)
-
-
-def _knot_candidates(m, rows, x, fixed, levels, theta_ref, data, n=3):
+def _knot_candidates(m, layout, x, fixed, data, n=3):
     """Start values (ωk, ψk) for a free knot: where the explored (unconstrained) ψ curves
     of all amplitudes are closest together, relative spread, best ``n`` local minima; the
     crossing of the measured curves is added as one more."""
     grid = np.geomspace(data.omega.min(), data.omega.max(), 300)
     curves = []
-    for lv, a in enumerate(levels):
-        P = _level_params(rows, x, fixed, lv, a, theta_ref)
+    for lv, a in enumerate(layout.levels):
+        P = np.asarray(level_vector(layout, x, fixed, lv), float).ravel()
         k = m.evaluate(grid, np.full(grid.size, a), P)["total"]
         curves.append(np.pi * a * k.imag)
     curves = np.array(curves)

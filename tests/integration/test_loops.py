@@ -51,6 +51,8 @@ def test_fit_from_loops_recovers_parameters(loop_file, run_cli, tmp_path):
         "--features-out",
         feats,
         "--quiet",
+        "--lowpass",
+        "400",
     )
     assert r.status == 0, r
     truth = cf.get_model("C", friction="jenkins").defaults()

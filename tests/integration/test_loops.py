@@ -161,3 +161,16 @@ def test_bad_loop_files(run_cli, tmp_path, case, message):
     lines = r.err.strip().splitlines()
     assert len(lines) == 1 and message in lines[0] and str(p) in lines[0]
     assert not (tmp_path / "x.json").exists()
+
+
+def test_validate_against_a_spectrum(run_cli):
+    from ..helpers import ROOT
+
+    fit, data = (
+        ROOT / "fits" / "paper_clutch_spectrum_E.json",
+        ROOT / "datasets" / ("paper_clutch_spectrum.csv"),
+    )
+    r = run_cli("validate", fit, data)
+    assert r.status == 0 and "validation PASSED" in r.out  # 1 % noise, 5 % thresholds
+    r = run_cli("validate", fit, data, "--max-storage-error", "0.001")
+    assert r.status == 1 and "does not reproduce" in r.err

@@ -126,6 +126,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _check_targets(*paths) -> None:
+    """Refuse before any work when an output cannot be written (one line, exit 2)."""
+    from ._files import check_writable
+
+    for target in paths:
+        if target:
+            check_writable(target)
+
+
 def cmd_models(args) -> int:
     from .models import get_model
     from .models.library import FRICTION_PARAMS
@@ -224,15 +233,13 @@ def cmd_simulate(args) -> int:
 
 
 def cmd_validate(args) -> int:
-    from ._files import atomic_write, check_writable
+    from ._files import atomic_write
     from .data import read_data
     from .errors import FitError
     from .fit.result import load_fit
     from .validate import validate
 
-    for target in (args.output, args.plot):
-        if target:
-            check_writable(target)
+    _check_targets(args.output, args.plot)
     fit = load_fit(args.fit_file)
     data = read_data(args.data, lowpass_hz=args.lowpass)
     result = validate(
@@ -284,15 +291,13 @@ def cmd_export(args) -> int:
 
 
 def cmd_knot(args) -> int:
-    from ._files import atomic_write, check_writable
+    from ._files import atomic_write
     from .fit.cli import parse_knot
     from .knot import knot_family, knot_report
     from .models import get_model
     from .params import parse_assignments, parse_float, parse_grid
 
-    for target in (args.output, args.plot):
-        if target:
-            check_writable(target)
+    _check_targets(args.output, args.plot)
     if args.fit_file:
         from .fit.result import load_fit
 

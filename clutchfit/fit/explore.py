@@ -77,28 +77,36 @@ def batched_lm(model, layout, pts, X0, lbx, ubx, iterations=40):
         cost = _cost(r)
         lam = np.full(M, 1e-2)
         eye = np.eye(n)
+        stall = np.zeros(M, int)
         for _ in range(iterations):
-            A = np.einsum("mri,mrj->mij", J, J)
-            g = np.einsum("mri,mr->mi", J, r)
+            act = np.flatnonzero((stall < 2) & (lam < 1e9))  # starts still moving
+            if act.size == 0:
+                break
+            Ja, ra = J[act], r[act]
+            A = np.einsum("mri,mrj->mij", Ja, Ja)
+            g = np.einsum("mri,mr->mi", Ja, ra)
             D = np.einsum("mii->mi", A) + 1e-12
-            H = A + lam[:, None, None] * (D[:, :, None] * eye)
+            H = A + lam[act, None, None] * (D[:, :, None] * eye)
             try:
                 step = -np.linalg.solve(H, g[..., None])[..., 0]
             except np.linalg.LinAlgError:
-                step = -np.stack([np.linalg.lstsq(H[m], g[m], rcond=None)[0] for m in range(M)])
+                step = -np.stack([np.linalg.lstsq(Hm, gm, rcond=None)[0] for Hm, gm in zip(H, g)])
             step = np.where(np.isfinite(step), step, 0.0)
             step = np.clip(step, -2.0, 2.0)  # a factor e² per iteration at most
-            Xt = np.clip(X + step, lbx, ubx)
+            Xt = np.clip(X[act] + step, lbx, ubx)
             rt, Jt = residuals_and_jacobian(model, layout, pts, Xt)
             ct = _cost(rt)
-            better = ct < cost
-            X[better], r[better], J[better], cost[better] = (
-                Xt[better],
-                rt[better],
-                Jt[better],
-                ct[better],
+            better = ct < cost[act]
+            gain = np.where(better, (cost[act] - ct) / np.maximum(cost[act], 1e-300), 0.0)
+            upd = act[better]
+            X[upd], r[upd], J[upd], cost[upd] = Xt[better], rt[better], Jt[better], ct[better]
+            lam[act] = np.where(
+                better, np.maximum(lam[act] / 3, 1e-9), np.minimum(lam[act] * 4, 1e9)
             )
-            lam = np.where(better, np.maximum(lam / 3, 1e-9), np.minimum(lam * 4, 1e9))
+            # converged: two accepted steps in a row that gain less than 1e-10 (relative);
+            # a refused step only raises λ (a start whose λ reaches 1e9 is stuck)
+            tiny = better & (gain < 1e-10)
+            stall[act] = np.where(tiny, stall[act] + 1, np.where(better, 0, stall[act]))
     return X, cost
 
 

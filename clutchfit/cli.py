@@ -135,6 +135,14 @@ def _check_targets(*paths) -> None:
             check_writable(target)
 
 
+def _plot(kind: str, obj, path) -> None:
+    """Draw ``clutchfit.plot.<kind>(obj)`` to ``path`` (matplotlib only when asked for)."""
+    from . import plot
+
+    plot.save_figure(getattr(plot, kind)(obj), path)
+    print(f"wrote {path}")
+
+
 def cmd_models(args) -> int:
     from .models import get_model
     from .models.library import FRICTION_PARAMS
@@ -194,21 +202,16 @@ def cmd_spectra(args) -> int:
     atomic_write(args.output, header + table.to_csv(index=False, float_format="%.10g"))
     print(f"wrote {args.output} ({len(table)} rows, {np.unique(amp).size} amplitude(s))")
     if args.plot:
-        from .plot import save_figure, spectra_plot
-
-        save_figure(spectra_plot(result), args.plot)
-        print(f"wrote {args.plot}")
+        _plot("spectra_plot", result, args.plot)
     return 0
 
 
 def cmd_simulate(args) -> int:
-    from ._files import atomic_write, check_writable
+    from ._files import atomic_write
     from .fit.result import load_fit
     from .simulate import simulate_loop
 
-    check_writable(args.output)
-    if args.plot:
-        check_writable(args.plot)
+    _check_targets(args.output, args.plot)
     fit = load_fit(args.fit_file)
     df = simulate_loop(
         fit,
@@ -225,10 +228,7 @@ def cmd_simulate(args) -> int:
     atomic_write(args.output, header + df.to_csv(index=False, float_format="%.10g"))
     print(f"wrote {args.output} ({len(df)} samples, {args.cycles} steady cycle(s))")
     if args.plot:
-        from .plot import loop_plot, save_figure
-
-        save_figure(loop_plot(df), args.plot)
-        print(f"wrote {args.plot}")
+        _plot("loop_plot", df, args.plot)
     return 0
 
 

@@ -123,6 +123,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("-o", "--output", help="CSV of the table")
     p.add_argument("--plot", help="PNG: ψ(f) per amplitude through the knot, and the law")
+
+    from .rattle.cli import add_rattle_parsers
+
+    add_rattle_parsers(sub)
     return parser
 
 
@@ -359,8 +363,9 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     from .fit.cli import FIT_COMMANDS
+    from .rattle.cli import RATTLE_COMMANDS
 
-    handler = {**COMMANDS, **FIT_COMMANDS}[args.command]
+    handler = {**COMMANDS, **FIT_COMMANDS, **RATTLE_COMMANDS}[args.command]
     try:
         return handler(args)
     except ClutchfitError as exc:

@@ -179,3 +179,73 @@ def loop_plot(df):
     ax.set_ylabel("torque (N·m)")
     ax.grid(True, alpha=0.3)
     return fig
+
+
+def rattle_plot(run):
+    """Time histories of a rattle run: mesh deflection against the backlash band, the
+    flywheel–hub angle, and the clutch torque against its angle. Returns the figure."""
+    fig, ax = plt.subplots(3, 1, figsize=(8, 9))
+    t = run.time
+    sel = t <= t[0] + min(0.2, t[-1] - t[0])  # the first 0.2 s of the window
+    um = run.mesh_deflection * 1e6
+    half = 0.5 * run.backlash * 1e6
+    ax[0].plot(t[sel], um[sel], lw=0.8)
+    ax[0].axhspan(-half, half, color="0.85", label="backlash (no contact)")
+    ax[0].set_ylabel("mesh deflection (µm)")
+    m = run.metrics
+    ax[0].set_title(
+        f"clutch {run.clutch}, {run.rpm:g} rpm: "
+        f"{'rattle' if m['rattle'] else 'no rattle'}, {m['impacts_per_s']:.0f} impacts/s"
+    )
+    ax[0].legend(fontsize="small", loc="upper right")
+    ax[1].plot(t[sel], units.rad_to_deg(run.clutch_angle[sel]), lw=0.8)
+    ax[1].set_ylabel("flywheel − hub (deg)")
+    ax[1].set_xlabel("time (s)")
+    ax[2].plot(units.rad_to_deg(run.clutch_angle), run.clutch_torque, lw=0.5)
+    ax[2].set_xlabel("clutch angle (deg)")
+    ax[2].set_ylabel("clutch torque (N·m)")
+    fig.tight_layout()
+    return fig
+
+
+def rattle_study_plot(table, paper=None):
+    """Bars of a rattle study (Table 2 or 3), one panel per metric. Returns the figure."""
+    metrics = ["rel_disp_deg", "energy_nm_rad", "max_rel_gear_acc_m_s2", "impacts_per_s"]
+    labels = [
+        "rel. displacement (deg)",
+        "energy in 1 s (N·m·rad)",
+        "max rel. gear acc. (m/s²)",
+        "impacts per s",
+    ]
+    fig, ax = plt.subplots(len(metrics), 1, figsize=(7, 10), sharex=True)
+    clutches = list(dict.fromkeys(table["clutch"]))
+    freqs = sorted(set(table["frequency_hz"]))
+    width = 0.8 / len(clutches)
+    x = np.arange(len(freqs))
+    for k, c in enumerate(clutches):
+        g = table[table["clutch"] == c].set_index("frequency_hz").reindex(freqs)
+        for a, m in zip(ax, metrics):
+            a.bar(x + k * width, g[m], width, label=c)
+    for a, lab in zip(ax, labels):
+        a.set_ylabel(lab, fontsize="small")
+    ax[0].legend(fontsize="small")
+    ax[-1].set_xticks(x + 0.4 - width / 2, [f"{f:g} Hz" for f in freqs])
+    fig.tight_layout()
+    return fig
+
+
+def rattle_map_plot(table, metric="impacts_per_s"):
+    """A rattle map: ``metric`` over engine speed and torque amplitude. Returns the figure."""
+    piv = table.pivot(index="torque_nm", columns="rpm", values=metric).astype(float)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    rpm, tq = piv.columns.to_numpy(float), piv.index.to_numpy(float)
+    mesh = ax.pcolormesh(rpm, tq, piv.to_numpy(), shading="nearest", cmap="magma")
+    fig.colorbar(mesh, ax=ax, label=metric)
+    quiet = table[~table["rattle"].astype(bool)]
+    ax.plot(quiet["rpm"], quiet["torque_nm"], "o", mfc="none", mec="c", ms=5, label="no rattle")
+    ax.set_xlabel("engine speed (rpm)")
+    ax.set_ylabel("harmonic torque (N·m)")
+    if len(quiet):
+        ax.legend(fontsize="small", loc="upper right")
+    fig.tight_layout()
+    return fig

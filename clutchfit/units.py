@@ -36,6 +36,20 @@ def rad_s_to_hz(w):
     return np.divide(w, TWO_PI)
 
 
+def rpm_to_rad_s(n):
+    """Speed: revolutions per minute to rad/s."""
+    return (
+        np.asarray(n, float) * (2.0 * np.pi / 60.0)
+        if np.ndim(n)
+        else float(n) * (2.0 * np.pi / 60.0)
+    )
+
+
+def rpm_to_hz(n):
+    """Speed: revolutions per minute to revolutions per second (Hz)."""
+    return np.asarray(n, float) / 60.0 if np.ndim(n) else float(n) / 60.0
+
+
 def per_deg_to_per_rad(k):
     """Stiffness in N·m/deg -> N·m/rad."""
     return np.multiply(k, DEG_PER_RAD)

@@ -40,9 +40,9 @@ MEAN_DEG = 3.0
 NOISE = 0.01
 
 
-def write_spectrum(path: Path, spec, metadata: dict) -> None:
+def write_spectrum(path: Path, spec, metadata: dict, mean_deg: float = MEAN_DEG) -> None:
     df = spec.to_pandas()
-    df.insert(2, "mean_deg", MEAN_DEG)
+    df.insert(2, "mean_deg", mean_deg)
     df = df[
         [
             "frequency_hz",
@@ -117,6 +117,38 @@ def make_knot_spectrum() -> None:
     )
 
 
+# The first (idle) stage of a passenger-car clutch damper, for the gear-rattle studies:
+# inertialess model D with Coulomb friction. A soft spring (k23 = 120 N·m/rad, 2.1 N·m/deg)
+# puts the clutch mode below the 25 Hz excitation (isolation, as in neutral idle); c12 is
+# large so that the storage stiffness is flat over the rattle band (corner k23/c12 = 0.4 Hz);
+# the hysteresis is shared between dry friction (Tf = 0.2 N·m, 4Tf = 0.8 N·m) and viscous
+# damping (c23 = 0.06 N·m·s/rad: about as much again at 50 Hz and 1°). Measured in the band
+# and amplitude range the gearbox works the clutch in (20–120 Hz, 0.5–4°).
+D_IDLE = {"c12": 50.0, "k23": 120.0, "c23": 0.06, "Tf": 0.2}
+IDLE_FREQ_HZ = np.geomspace(20.0, 120.0, 24)
+IDLE_AMPLITUDES_DEG = [0.5, 1.0, 2.0, 3.0, 4.0]
+
+
+def make_idle_spectrum() -> None:
+    model = cf.get_model("D", friction="coulomb", inertia=False)
+    spec = synthetic_spectrum(
+        model, D_IDLE, IDLE_FREQ_HZ, IDLE_AMPLITUDES_DEG, noise=NOISE, seed=2002
+    )
+    write_spectrum(
+        HERE / "idle_stage_spectrum.csv",
+        spec,
+        {
+            "clutch": "synthetic idle (first) stage of a passenger-car clutch damper",
+            "torque_at": "output",
+            "generator": "datasets/make_datasets.py, model D (no inertia) + Coulomb, seed 2002",
+            "truth": ", ".join(f"{k}={v:g}" for k, v in D_IDLE.items()),
+            "noise": "1 % relative, Gaussian, on k' and on the loop area",
+        },
+        mean_deg=0.0,
+    )
+
+
 if __name__ == "__main__":
     make_paper_spectrum()
     make_knot_spectrum()
+    make_idle_spectrum()

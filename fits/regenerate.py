@@ -47,7 +47,35 @@ JOBS = [
             "backlash",
         ],
     ),
+    # the three clutches of the gear-rattle studies, calibrated to the same data
+    (
+        "fits/idle_stage_spectrum_static.json",
+        [
+            "fit",
+            "datasets/idle_stage_spectrum.csv",
+            "--model",
+            "static",
+            "--fix",
+            "theta_t=1.0",
+            "--fix",
+            "k2=1000",
+        ],
+    ),
+    (
+        "fits/idle_stage_spectrum_A.json",
+        ["fit", "datasets/idle_stage_spectrum.csv", "--model", "A", "--no-inertia"],
+    ),
+    (
+        "fits/idle_stage_spectrum_D.json",
+        ["fit", "datasets/idle_stage_spectrum.csv", "--model", "D", "--no-inertia"],
+    ),
 ]
+# the study clutches travel with the package (clutchfit.rattle.clutches)
+STUDY_COPIES = {
+    "fits/idle_stage_spectrum_static.json": "clutchfit/rattle/clutches/static.json",
+    "fits/idle_stage_spectrum_A.json": "clutchfit/rattle/clutches/A.json",
+    "fits/idle_stage_spectrum_D.json": "clutchfit/rattle/clutches/D.json",
+}
 
 
 def main() -> int:
@@ -60,6 +88,9 @@ def main() -> int:
         if status != 0:
             print(f"failed: clutchfit {' '.join(args)}", file=sys.stderr)
             return status
+    for src, dst in STUDY_COPIES.items():
+        (ROOT / dst).parent.mkdir(parents=True, exist_ok=True)
+        (ROOT / dst).write_bytes((ROOT / src).read_bytes())
     return 0
 
 

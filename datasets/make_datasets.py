@@ -118,19 +118,21 @@ def make_knot_spectrum() -> None:
 
 
 # The first (idle) stage of a passenger-car clutch damper, for the gear-rattle studies:
-# inertialess model D with Coulomb friction. A soft spring (k23 = 120 N·m/rad, 2.1 N·m/deg)
-# puts the clutch mode below the 25 Hz excitation (isolation, as in neutral idle); c12 is
-# large so that the storage stiffness is flat over the rattle band (corner k23/c12 = 0.4 Hz);
-# the hysteresis is shared between dry friction (Tf = 0.2 N·m, 4Tf = 0.8 N·m) and viscous
-# damping (c23 = 0.06 N·m·s/rad: about as much again at 50 Hz and 1°). Measured in the band
-# and amplitude range the gearbox works the clutch in (20–120 Hz, 0.5–4°).
-D_IDLE = {"c12": 50.0, "k23": 120.0, "c23": 0.06, "Tf": 0.2}
+# inertialess model D with Jenkins friction. A soft spring (k23 = 60 N·m/rad, 1.05 N·m/deg)
+# puts the clutch mode near 12 Hz, below the 25 Hz excitation (isolation, as in neutral
+# idle); c12 is large enough that the storage stiffness is flat over the rattle band (corner
+# k23/c12 ≈ 1 Hz), and its series damping, falling as 1/ω, is what model A cannot follow
+# exactly. The hysteresis is shared between dry friction (Tf = 0.2 N·m, its
+# washers' shear stiffness kf = 1000 N·m/rad) and viscous damping (c23 = 0.06 N·m·s/rad,
+# as much again as the friction at 50 Hz and 1°). Measured over the band and the travel the
+# gearbox works the idle stage in: 20–120 Hz, 1–8°.
+D_IDLE = {"c12": 10.0, "k23": 60.0, "c23": 0.06, "Tf": 0.2, "kf": 1000.0}
 IDLE_FREQ_HZ = np.geomspace(20.0, 120.0, 24)
-IDLE_AMPLITUDES_DEG = [0.5, 1.0, 2.0, 3.0, 4.0]
+IDLE_AMPLITUDES_DEG = [1.0, 2.0, 4.0, 6.0, 8.0]
 
 
 def make_idle_spectrum() -> None:
-    model = cf.get_model("D", friction="coulomb", inertia=False)
+    model = cf.get_model("D", friction="jenkins", inertia=False)
     spec = synthetic_spectrum(
         model, D_IDLE, IDLE_FREQ_HZ, IDLE_AMPLITUDES_DEG, noise=NOISE, seed=2002
     )
@@ -140,7 +142,7 @@ def make_idle_spectrum() -> None:
         {
             "clutch": "synthetic idle (first) stage of a passenger-car clutch damper",
             "torque_at": "output",
-            "generator": "datasets/make_datasets.py, model D (no inertia) + Coulomb, seed 2002",
+            "generator": "datasets/make_datasets.py, model D (no inertia) + Jenkins, seed 2002",
             "truth": ", ".join(f"{k}={v:g}" for k, v in D_IDLE.items()),
             "noise": "1 % relative, Gaussian, on k' and on the loop area",
         },

@@ -25,10 +25,10 @@ class Gearbox:
     """Inertias, shaft, mesh, drag and engine of the 4-DOF rattle model (SI)."""
 
     J1: float = _p(
-        0.30,
+        0.35,
         "kg·m²",
-        "flywheel (single-mass flywheels of 1.4–2.0 l petrol engines: 0.12–0.25 kg·m²) with"
-        " the crankshaft, pulley and the rotating share of rods and pistons",
+        "flywheel (single-mass flywheels of 1.6–2.0 l engines: 0.15–0.25 kg·m²) with the"
+        " clutch cover, crankshaft, pulley and the rotating share of rods and pistons",
     )
     J2: float = _p(
         0.004,
@@ -83,12 +83,12 @@ class Gearbox:
         "drag torque on the input side (countershaft bearings, oil churning) at idle speed",
     )
     drag4: float = _p(
-        0.04,
+        0.022,
         "N·m",
         "drag torque on the loose gear: needle bearing, oil film and churning of warm oil"
-        " (0.01–0.1 N·m measured on passenger-car idler gears; cold oil is higher). With J4"
-        " it sets the rattle threshold: the gear leaves its flank when the input gear"
-        " decelerates faster than (r4/r3)·drag4/J4 = 120 rad/s²",
+        " (0.01–0.1 N·m on passenger-car idler gears; cold oil is higher). With J4 it sets"
+        " the rattle threshold: the gear leaves its flank when the input gear decelerates"
+        " faster than (r4/r3)·drag4/J4 = 66 rad/s²",
     )
     cdrag3: float = _p(
         2.0e-3, "N·m·s/rad", "speed-proportional part of the input-side drag (oil viscous)"

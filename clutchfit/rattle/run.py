@@ -188,71 +188,23 @@ def simulate_rattle(
     Jt = float(np.sum(sys.M))
     v = np.full(N, float(np.sum(hamp * np.sin(hphase) / np.where(homega > 0, homega, 1.0))) / Jt)
     v[sys.M == 0] = 0.0
-    # the friction starts carrying its share of the static torque
-    est = np.zeros(len(sys.kinds))
+    est = np.zeros(len(sys.kinds))  # the friction starts unloaded
     x0, v0, est0 = x.copy(), v.copy(), est.copy()
     nt = int(round(transient / h))
     nw = int(round(duration / h))
     f_low = f_fire * (min(x.order for x in hs) if hs else 1.0)
-    stride = max(1, int(1.0 / (f_low * max(h, 1e-12) * samples_per_period)))
+    stride = 1
     if hs:
         stride = max(1, int(2 * math.pi / (homega.max() * h * samples_per_period)))
-    rec = np.zeros((nw // stride + 1, 2 * N + 2 * len(sys.kinds)))
-    acc = kernel.accumulator(len(sys.Cg), len(sys.kinds))
-    Linv = np.linalg.inv(2.0 * np.diag(sys.M) / h + sys.C + 0.5 * h * sys.K)
-    args = (
-        Linv,
-        sys.M,
-        sys.K,
-        sys.Cg,
-        sys.B,
-        sys.kinds,
-        sys.eprm,
-    )
-    rec0 = np.zeros((1, rec.shape[1]))
-    kernel.run(
-        *args,
-        x,
-        v,
-        est,
-        h,
-        nt,
-        0.0,
-        0,
-        sys.fconst,
-        hamp,
-        homega,
-        hphase,
-        0,
-        nt,
-        sys.mesh,
-        rec0,
-        acc,
-    )
-    # the window: a fresh accumulator section, recording on
-    acc_w = acc.copy()
+    integ = Integrator(sys, h, homega, hamp, hphase)
+    acc = integ.accumulator()
+    integ.advance(x, v, est, nt, 0.0, acc, window=False)
+    # the window: its accumulators from zero (the whole-run totals go on), recording on
     ng, m = len(sys.Cg), len(sys.kinds)
+    acc_w = acc.copy()
     acc_w[: ng + 2 * m + 5] = 0.0
-    nrec = kernel.run(
-        *args,
-        x,
-        v,
-        est,
-        h,
-        nw,
-        nt * h,
-        0,
-        sys.fconst,
-        hamp,
-        homega,
-        hphase,
-        stride,
-        0,
-        sys.mesh,
-        rec,
-        acc_w,
-    )
-    rec = rec[:nrec]
+    rec = integ.advance(x, v, est, nw, nt * h, acc_w, window=True, stride=stride)
+    nrec = rec.shape[0]
     t = nt * h + h * stride * np.arange(1, nrec + 1)
     X, V = rec[:, :N], rec[:, N : 2 * N]
     est_rec = rec[:, 2 * N : 2 * N + m]
@@ -314,6 +266,58 @@ def simulate_rattle(
         h=h,
         info={"mean_torque_nm": sys.mean_torque, "steps": nt + nw, "stride": stride},
     )
+
+
+class Integrator:
+    """The compiled time step (:mod:`clutchfit.rattle.kernel`) of one assembled system."""
+
+    def __init__(self, sys: System, h: float, homega=(), hamp=(), hphase=()):
+        self.sys, self.h = sys, float(h)
+        self.homega = np.asarray(homega, float)
+        self.hamp = np.asarray(hamp, float)
+        self.hphase = np.asarray(hphase, float)
+        self.Linv = np.linalg.inv(2.0 * np.diag(sys.M) / h + sys.C + 0.5 * h * sys.K)
+
+    def accumulator(self) -> np.ndarray:
+        return kernel.accumulator(len(self.sys.Cg), len(self.sys.kinds))
+
+    def advance(self, x, v, est, nsteps, t0, acc, window=True, stride=0):
+        """Advance the state (x, v, est, in place) ``nsteps`` steps from time ``t0``.
+
+        ``acc`` collects the energies (see :func:`clutchfit.rattle.kernel.run`), the window
+        quantities only when ``window``. Returns the states recorded every ``stride`` steps,
+        rows ``[x (N), v (N), element states (m), element mean forces (m)]``.
+        """
+        sys = self.sys
+        N, m = sys.K.shape[0], len(sys.kinds)
+        rows = nsteps // stride if stride > 0 else 0
+        rec = np.zeros((max(rows, 1), 2 * N + 2 * m))
+        n = kernel.run(
+            self.Linv,
+            sys.M,
+            sys.K,
+            sys.Cg,
+            sys.B,
+            sys.kinds,
+            sys.eprm,
+            x,
+            v,
+            est,
+            self.h,
+            int(nsteps),
+            float(t0),
+            0,
+            sys.fconst,
+            self.hamp,
+            self.homega,
+            self.hphase,
+            int(stride),
+            0 if window else int(nsteps),
+            sys.mesh,
+            rec,
+            acc,
+        )
+        return rec[:n]
 
 
 def _amplitude_about_moving_mean(y, period_samples: float) -> float:

@@ -125,10 +125,10 @@ def make_knot_spectrum() -> None:
 # exactly. The hysteresis is shared between dry friction (Tf = 0.2 N·m, its
 # washers' shear stiffness kf = 1000 N·m/rad) and viscous damping (c23 = 0.06 N·m·s/rad,
 # as much again as the friction at 50 Hz and 1°). Measured over the band and the travel the
-# gearbox works the idle stage in: 20–120 Hz, 1–8°.
+# gearbox works the idle stage in: 20–120 Hz, 2–10° (the stage's travel).
 D_IDLE = {"c12": 10.0, "k23": 60.0, "c23": 0.06, "Tf": 0.2, "kf": 1000.0}
 IDLE_FREQ_HZ = np.geomspace(20.0, 120.0, 24)
-IDLE_AMPLITUDES_DEG = [1.0, 2.0, 4.0, 6.0, 8.0]
+IDLE_AMPLITUDES_DEG = [2.0, 4.0, 6.0, 8.0, 10.0]
 
 
 def make_idle_spectrum() -> None:

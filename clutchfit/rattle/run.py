@@ -150,7 +150,7 @@ def simulate_rattle(
     transient: float = 1.0,
     duration: float = 1.0,
     h: float | None = None,
-    samples_per_period: int = 200,
+    samples_per_period: int = 1000,
 ) -> RattleRun:
     """Run the 4-DOF gearbox with a clutch and return the window and its metrics.
 
@@ -321,6 +321,8 @@ class Integrator:
 
 
 def _amplitude_about_moving_mean(y, period_samples: float) -> float:
+    """Half the peak-to-peak of ``y`` about its moving mean (over one period of the
+    fundamental), averaged over the window's whole periods (robust to rattle's scatter)."""
     n = max(1, int(round(period_samples)))
     if y.size <= 2 * n:
         return 0.5 * float(np.ptp(y))
@@ -328,4 +330,6 @@ def _amplitude_about_moving_mean(y, period_samples: float) -> float:
     mean = (c[n:] - c[:-n]) / n  # mean over [i, i+n)
     half = n // 2
     core = y[half : half + mean.size] - mean
-    return 0.5 * float(np.ptp(core))
+    k = core.size // n
+    seg = core[: k * n].reshape(k, n)
+    return 0.5 * float(np.mean(seg.max(axis=1) - seg.min(axis=1)))

@@ -19,6 +19,15 @@ try:
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0.0.0"
 
+
+def __getattr__(name):  # clutchfit.rattle on first use (it compiles its time step)
+    if name == "rattle":
+        import importlib
+
+        return importlib.import_module(".rattle", __name__)
+    raise AttributeError(f"module 'clutchfit' has no attribute {name!r}")
+
+
 __all__ = [
     "MODEL_NAMES",
     "ClutchfitError",
@@ -34,6 +43,7 @@ __all__ = [
     "fit",
     "get_model",
     "load_fit",
+    "rattle",
     "read_data",
     "simulate_loop",
     "spectra",

@@ -23,6 +23,12 @@ Because every element's mean force is its exact work over the step, the discrete
 balance holds to round-off: input work = kinetic + potential energy change + dissipation,
 with no energy gained or lost at contact events however they fall inside a step.
 
+Accuracy (tests and ``benchmarks/rattle_speed.py``): a linear gearbox (no backlash, no
+friction) stays on its closed-form forced response to 1e-4 of the amplitude; over 20 ms of
+rattle at the default step (30 steps per mesh period) the flywheel–hub angle is within
+1e-5 of its amplitude and the mesh deflection within 0.4 % of the backlash of a 32× finer run
+(the impact instants are resolved to a fraction of a step by the exact element work).
+
 The step is solved as :math:`\Delta = L^{-1}(r - h B^\mathsf{T}\bar f(s))` with the constant
 :math:`L = 2M/h + C + hK/2`, which leaves a Newton iteration in the few element
 coordinates :math:`s = p - Q\bar f(s)` (monotone, hence a unique solution).

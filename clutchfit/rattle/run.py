@@ -232,6 +232,8 @@ def simulate_rattle(
     # clutch torque on the hub
     Kc = sys.Kgroups["clutch"]
     tau = -(X @ Kc[1] + V @ sys.Cg[0][1])
+    if sys.mean_free:  # the mean torque the network does not carry
+        tau = tau + sys.mean_torque
     for i, name in enumerate(sys.names):
         s = X @ sys.B[i]
         if name == "friction":

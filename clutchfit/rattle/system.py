@@ -54,6 +54,7 @@ class System:
     omega: float
     Kgroups: dict[str, np.ndarray]
     n_clutch_nodes: int
+    mean_free: bool = False
 
     @property
     def C(self) -> np.ndarray:
@@ -180,6 +181,7 @@ def assemble(model: Model, values: dict, gb: Gearbox, rpm: float) -> System:
         omega=omega,
         Kgroups={"clutch": Kclutch, "shaft": Ksh},
         n_clutch_nodes=nc,
+        mean_free=mean_free,
     )
 
 

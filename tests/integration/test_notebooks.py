@@ -28,6 +28,14 @@ def test_notebook_executes(path, tmp_path, monkeypatch):
         if o.get("output_type") == "error"
     ]
     assert not errors
+    warnings = [
+        o.get("text", "")
+        for c in nb.cells
+        if c.cell_type == "code"
+        for o in c.get("outputs", [])
+        if o.get("output_type") == "stream" and o.get("name") == "stderr"
+    ]
+    assert not [w for w in warnings if "Warning" in w], warnings
     assert any(
         o.get("output_type") == "display_data"
         for c in nb.cells

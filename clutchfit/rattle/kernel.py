@@ -137,6 +137,8 @@ def _solve_small(A, b, m):
 
 def _run(
     Linv,
+    P,
+    Q,
     Mv,
     K,
     Cg,
@@ -162,6 +164,8 @@ def _run(
 ):
     """Advance ``nsteps`` steps in place; record every ``stride``-th state into ``rec``.
 
+    ``Linv`` is :math:`L^{-1}`, ``P`` = B L⁻¹ and ``Q`` = h B L⁻¹ Bᵀ.
+
     ``acc`` collects, from step ``wstart`` on: [0..ng) dissipation of the dashpot groups,
     [ng..ng+m) work into each nonlinear element, [ng+m..ng+2m) its stored-energy change,
     then input work, max |mesh acceleration|, impacts, steps in the window, and the
@@ -170,20 +174,6 @@ def _run(
     N = x.shape[0]
     m = Bm.shape[0]
     ng = Cg.shape[0]
-    P = np.zeros((m, N))
-    for e in range(m):
-        for j in range(N):
-            a = 0.0
-            for i in range(N):
-                a += Bm[e, i] * Linv[i, j]
-            P[e, j] = a
-    Q = np.zeros((m, m))
-    for e in range(m):
-        for f in range(m):
-            a = 0.0
-            for j in range(N):
-                a += P[e, j] * Bm[f, j]
-            Q[e, f] = h * a
     r = np.zeros(N)
     dx = np.zeros(N)
     s0 = np.zeros(m)

@@ -228,7 +228,11 @@ def simulate_rattle(
     }
     # relative angle about its moving mean over one period of the fundamental
     rel = X[:, 0] - X[:, 1]
-    amp = _amplitude_about_moving_mean(rel, 1.0 / (f_low * h * stride))
+    per = 1.0 / (f_low * h * stride)
+    amp = _amplitude_about_moving_mean(rel, per)
+    # steady state: the window's two halves give the same amplitude
+    halves = [_amplitude_about_moving_mean(y, per) for y in np.array_split(rel, 2)]
+    steady = abs(halves[0] - halves[1]) / max(amp, 1e-300)
     # clutch torque on the hub
     Kc = sys.Kgroups["clutch"]
     tau = -(X @ Kc[1] + V @ sys.Cg[0][1])
@@ -266,7 +270,12 @@ def simulate_rattle(
         harmonics=hs,
         gearbox=gb,
         h=h,
-        info={"mean_torque_nm": sys.mean_torque, "steps": nt + nw, "stride": stride},
+        info={
+            "mean_torque_nm": sys.mean_torque,
+            "steps": nt + nw,
+            "stride": stride,
+            "halves_differ": float(steady),
+        },
     )
 
 
@@ -279,6 +288,8 @@ class Integrator:
         self.hamp = np.asarray(hamp, float)
         self.hphase = np.asarray(hphase, float)
         self.Linv = np.linalg.inv(2.0 * np.diag(sys.M) / h + sys.C + 0.5 * h * sys.K)
+        self.P = sys.B @ self.Linv
+        self.Q = self.h * self.P @ sys.B.T
 
     def accumulator(self) -> np.ndarray:
         return kernel.accumulator(len(self.sys.Cg), len(self.sys.kinds))
@@ -296,6 +307,8 @@ class Integrator:
         rec = np.zeros((max(rows, 1), 2 * N + 2 * m))
         n = kernel.run(
             self.Linv,
+            self.P,
+            self.Q,
             sys.M,
             sys.K,
             sys.Cg,

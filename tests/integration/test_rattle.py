@@ -220,3 +220,15 @@ def test_rattle_map_cli_serial_with_plot(run_cli, tmp_path):
     assert png.stat().st_size > 5_000
     r = run_cli("rattle-map", "--metric", "loudness", "-o", out)
     assert r.status == 2 and "did you mean" not in r.err or "valid" in r.err
+
+
+@pytest.mark.parametrize("clutch", ["static", "D"])
+def test_default_run_is_steady_and_converged_in_the_step(clutch):
+    """After the default 1 s transient the window's halves agree, and halving the step
+    changes the robust metrics by far less than the differences between the clutches."""
+    a = simulate_rattle(clutch, 750, ["1:300"])
+    assert a.info["halves_differ"] < 1e-2
+    b = simulate_rattle(clutch, 750, ["1:300"], h=a.h / 2)
+    assert b.metrics["rel_disp_deg"] == pytest.approx(a.metrics["rel_disp_deg"], rel=1e-3)
+    assert b.metrics["energy_nm_rad"] == pytest.approx(a.metrics["energy_nm_rad"], rel=1e-3)
+    assert b.metrics["rattle"] == a.metrics["rattle"]

@@ -187,8 +187,8 @@ def rattle_plot(run):
     fig, ax = plt.subplots(3, 1, figsize=(8, 9))
     t = run.time
     sel = t <= t[0] + min(0.2, t[-1] - t[0])  # the first 0.2 s of the window
-    um = run.mesh_deflection * 1e6
-    half = 0.5 * run.backlash * 1e6
+    um = units.m_to_um(run.mesh_deflection)
+    half = units.m_to_um(0.5 * run.backlash)
     ax[0].plot(t[sel], um[sel], lw=0.8)
     ax[0].axhspan(-half, half, color="0.85", label="backlash (no contact)")
     ax[0].set_ylabel("mesh deflection (µm)")

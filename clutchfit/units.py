@@ -36,6 +36,11 @@ def rad_s_to_hz(w):
     return np.divide(w, TWO_PI)
 
 
+def m_to_um(x):
+    """Length: metres to micrometres (mesh deflections for display)."""
+    return np.asarray(x, float) * 1e6
+
+
 def rpm_to_rad_s(n):
     """Speed: revolutions per minute to rad/s."""
     return (

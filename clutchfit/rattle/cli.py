@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-
 
 def add_rattle_parsers(sub) -> None:
     p = sub.add_parser("rattle", help="gear rattle in the 4-DOF gearbox with a clutch")
@@ -158,7 +156,7 @@ def cmd_rattle_map(args) -> int:
             order=args.order,
             gearbox=gb,
             client=client,
-            progress=not args.no_progress and sys.stderr.isatty() or not args.no_progress,
+            progress=not args.no_progress,
             **opts,
         )
     finally:

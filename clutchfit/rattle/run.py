@@ -89,7 +89,7 @@ class RattleRun:
                 "loose_gear_deg": units.rad_to_deg(self.angles[:, 3]),
                 "clutch_angle_deg": units.rad_to_deg(self.clutch_angle),
                 "clutch_torque_nm": self.clutch_torque,
-                "mesh_deflection_um": self.mesh_deflection * 1e6,
+                "mesh_deflection_um": units.m_to_um(self.mesh_deflection),
             }
         )
 
@@ -105,6 +105,11 @@ def resolve_clutch(clutch, params=None):
         clutch = study_clutch(clutch)
     if not isinstance(clutch, FitResult):
         clutch = load_fit(clutch)
+    if (clutch.data or {}).get("kind") == "translational":
+        raise OptionError(
+            "rattle: this fit is of a translational rig (N/m, N); the gearbox needs a"
+            " rotational clutch fit (N·m/rad)"
+        )
     values = dict(clutch.params if params is None else params)
     if clutch.amplitude_law is not None:
         law = clutch.amplitude_law

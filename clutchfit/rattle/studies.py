@@ -182,9 +182,10 @@ def rattle_map(
             pure=False,
         )
         if progress:
-            from distributed import progress as dask_progress
+            from distributed import as_completed
 
-            dask_progress(futures)
+            for i, _ in enumerate(as_completed(futures)):
+                _bar(i + 1, len(points))
             _bar_end()
         rows = client.gather(futures)
     return pd.DataFrame(rows, columns=MAP_COLUMNS)

@@ -142,6 +142,18 @@ def test_rattle_with_a_fit_file_and_gearbox_overrides(run_cli, tmp_path):
         (["--clutch", "nofile.json"], "nofile.json"),
         (["--clutch", "static", "--rpm", "-5"], "rpm must be > 0"),
         (["--study", "table2", "--harmonic", "1:3"], "drop --harmonic"),
+        (["--clutch", str(ROOT / "fits" / "friction_damper_loops_static.json")], "translational"),
+        (
+            [
+                "--clutch",
+                str(ROOT / "fits" / "friction_damper_loops_static.json").replace(
+                    "friction_damper_loops_static", "paper_clutch_spectrum_E"
+                ),
+                "--set",
+                "J4=x",
+            ],
+            "J4 needs a number",
+        ),
     ],
 )
 def test_bad_rattle_input_is_one_line_exit_2(run_cli, tmp_path, args, message):
@@ -232,3 +244,41 @@ def test_default_run_is_steady_and_converged_in_the_step(clutch):
     assert b.metrics["rel_disp_deg"] == pytest.approx(a.metrics["rel_disp_deg"], rel=1e-3)
     assert b.metrics["energy_nm_rad"] == pytest.approx(a.metrics["energy_nm_rad"], rel=1e-3)
     assert b.metrics["rattle"] == a.metrics["rattle"]
+
+
+def test_rattle_map_cli_on_a_local_cluster_and_an_existing_scheduler(run_cli, tmp_path):
+    from distributed import LocalCluster
+
+    grid = [
+        "--clutch",
+        "D",
+        "--rpm",
+        "700,1300",
+        "--torque",
+        "150,300",
+        "--transient",
+        0.1,
+        "--duration",
+        0.1,
+    ]
+    serial, local, remote = tmp_path / "s.csv", tmp_path / "l.csv", tmp_path / "r.csv"
+    assert run_cli("rattle-map", *grid, "--serial", "-o", serial).status == 0
+    r = run_cli("rattle-map", *grid, "--workers", 2, "-o", local)
+    assert r.status == 0, r
+    assert "] 4/4" in r.err  # the progress bar, on stderr
+    with LocalCluster(
+        n_workers=1, threads_per_worker=1, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        r = run_cli(
+            "rattle-map",
+            *grid,
+            "--scheduler",
+            cluster.scheduler_address,
+            "--no-progress",
+            "-o",
+            remote,
+        )
+        assert r.status == 0, r
+    assert serial.read_bytes() == local.read_bytes() == remote.read_bytes()
+    r = run_cli("rattle-map", *grid, "--scheduler", "tcp://127.0.0.1:9", "-o", remote)
+    assert r.status == 2 and "cannot connect" in r.err

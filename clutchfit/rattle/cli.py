@@ -98,6 +98,8 @@ def cmd_rattle(args) -> int:
     res = simulate_rattle(args.clutch, args.rpm, args.harmonic or ["2:300"], gearbox=gb, **run)
     for k, v in res.metrics.items():
         print(f"{k:<22} {v:.6g}" if not isinstance(v, bool) else f"{k:<22} {v}")
+    if res.info["unconverged_steps"]:
+        print(f"note: {res.info['unconverged_steps']} steps did not converge: use a smaller --step")
     if res.info["halves_differ"] > 0.01:
         print(
             f"note: the window's halves differ by {100 * res.info['halves_differ']:.1f} % in"

@@ -72,20 +72,27 @@ def _element(kind, prm, s0, ds, state, h):
     """(mean force, d mean force / d ds, work, stored change, new state) of one element."""
     if kind == POTENTIAL:
         k1, k2, t, c = prm[0], prm[1], prm[2], prm[3]
+        s1 = s0 + ds
         f0, v0, _ = _twostage(s0, k1, k2, t)
-        f1, v1, kk1 = _twostage(s0 + ds, k1, k2, t)
-        if abs(ds) > 1e-13 * (abs(s0) + t + 1e-30):
-            fb = (v1 - v0) / ds
-            dfb = (f1 - fb) / ds
-        else:
+        f1, v1, kk1 = _twostage(s1, k1, k2, t)
+        b0 = 0 if abs(s0) <= t else (1 if s0 > 0 else -1)
+        b1 = 0 if abs(s1) <= t else (1 if s1 > 0 else -1)
+        if b0 == b1:  # one linear piece: the mean force is exact, with no cancellation
             fb = 0.5 * (f0 + f1)
             dfb = 0.5 * kk1
-        dv = v1 - v0
+            dv = fb * ds
+        else:  # across a kink: the secant of the potential
+            fb = (v1 - v0) / ds
+            dfb = (f1 - fb) / ds
+            dv = v1 - v0
         if c > 0.0:
-            L = _contact_length(s0, s0 + ds, t)
             sg = 1.0 if ds >= 0 else -1.0
+            if b0 == b1:
+                L = abs(ds) if b0 != 0 else 0.0
+            else:
+                L = _contact_length(s0, s1, t)
             fb += c / h * sg * L
-            if abs(s0 + ds) > t:
+            if b1 != 0:
                 dfb += c / h
         return fb, dfb, fb * ds, dv, state
     # Jenkins friction: torque T = kf (s - z), |T| <= Tf; state = T
@@ -109,6 +116,21 @@ def _element(kind, prm, s0, ds, state, h):
         dfb = 0.5 * kf
     dv = (T1 * T1 - T0 * T0) / (2.0 * kf)
     return fb, dfb, W, dv, T1
+
+
+def _residual(kinds, eprm, s0, s, est, h, p, Q, fb, dfb, W, dV, newst, g):
+    """Element forces at increments ``s``; ``g`` = −(s − p + Q fbar); returns |g|²."""
+    m = s.shape[0]
+    for e in range(m):
+        fb[e], dfb[e], W[e], dV[e], newst[e] = _element(kinds[e], eprm[e], s0[e], s[e], est[e], h)
+    res = 0.0
+    for e in range(m):
+        a = s[e] - p[e]
+        for f in range(m):
+            a += Q[e, f] * fb[f]
+        g[e] = -a
+        res += a * a
+    return res
 
 
 def _solve_small(A, b, m):
@@ -168,8 +190,9 @@ def _run(
 
     ``acc`` collects, from step ``wstart`` on: [0..ng) dissipation of the dashpot groups,
     [ng..ng+m) work into each nonlinear element, [ng+m..ng+2m) its stored-energy change,
-    then input work, max |mesh acceleration|, impacts, steps in the window, and the
-    input work and dissipation since the start (for the energy balance).
+    then input work, max |mesh acceleration|, impacts, steps in the window, steps whose
+    Newton iteration did not converge, and the input work and dissipation since the start
+    (for the energy balance).
     """
     N = x.shape[0]
     m = Bm.shape[0]
@@ -185,6 +208,8 @@ def _run(
     newst = np.zeros(m)
     J = np.zeros((m, m))
     g = np.zeros(m)
+    d = np.zeros(m)
+    strial = np.zeros(m)
     p = np.zeros(m)
     nh = hamp.shape[0]
     ir = 0
@@ -217,31 +242,46 @@ def _run(
                 b0 += Bm[e, j] * x[j]
             p[e] = a
             s0[e] = b0
-            s[e] = a  # start: elements carrying nothing over the step
-        # Newton on s = p - Q fbar(s) (a monotone map: converges from the unloaded start)
+        for e in range(m):  # start: every element carries its last step's mean force
+            a = p[e]
+            for f in range(m):
+                a -= Q[e, f] * fb[f]
+            s[e] = a
+        # Newton on s = p - Q fbar(s) (a monotone map), with a backtracking line search on
+        # the residual: the contact damping makes fbar only piecewise smooth
+        res = _residual(kinds, eprm, s0, s, est, h, p, Q, fb, dfb, W, dV, newst, g)
+        conv = False
         for _it in range(60):
+            big = 0.0
             for e in range(m):
-                fb[e], dfb[e], W[e], dV[e], newst[e] = _element(
-                    kinds[e], eprm[e], s0[e], s[e], est[e], h
-                )
-            res = 0.0
-            for e in range(m):
-                a = s[e] - p[e]
-                for f in range(m):
-                    a += Q[e, f] * fb[f]
-                g[e] = -a
-                res += a * a
-            scale = 0.0
-            for e in range(m):
-                scale += p[e] * p[e] + s0[e] * s0[e]
-            if res <= 1e-28 * (scale + 1e-24):
+                big = max(big, abs(p[e]), abs(s[e]))
+            if res <= (1e-13 * big) ** 2:
+                conv = True
                 break
             for e in range(m):
                 for f in range(m):
                     J[e, f] = Q[e, f] * dfb[f] + (1.0 if e == f else 0.0)
             _solve_small(J, g, m)
+            small = True
             for e in range(m):
-                s[e] += g[e]
+                d[e] = g[e]
+                strial[e] = s[e]
+                if abs(d[e]) > 1e-15 * (abs(s0[e]) + abs(s[e])) + 1e-300:
+                    small = False
+            if small:  # the step is at round-off: as converged as it gets
+                conv = True
+                break
+            lam = 1.0
+            for _ls in range(30):
+                for e in range(m):
+                    s[e] = strial[e] + lam * d[e]
+                rt = _residual(kinds, eprm, s0, s, est, h, p, Q, fb, dfb, W, dV, newst, g)
+                if rt < res:
+                    break
+                lam *= 0.5
+            res = rt
+        if not conv:
+            acc[base + 4] += 1.0
         for e in range(m):
             fb[e], dfb[e], W[e], dV[e], newst[e] = _element(
                 kinds[e], eprm[e], s0[e], s[e], est[e], h
@@ -321,6 +361,7 @@ if njit is not None:
     _contact_length = njit(cache=True, inline="always")(_contact_length)
     _element = njit(cache=True)(_element)
     _solve_small = njit(cache=True)(_solve_small)
+    _residual = njit(cache=True)(_residual)
     run = njit(cache=True)(_run)
 else:  # pragma: no cover
     run = _run
@@ -330,7 +371,7 @@ ACC_FIELDS = (
     "max_acc",
     "impacts",
     "steps",
-    "spare",
+    "unconverged",
     "input_total",
     "damp_total",
     "nl_total",

@@ -207,7 +207,7 @@ def simulate_rattle(
     # the window: its accumulators from zero (the whole-run totals go on), recording on
     ng, m = len(sys.Cg), len(sys.kinds)
     acc_w = acc.copy()
-    acc_w[: ng + 2 * m + 5] = 0.0
+    acc_w[: ng + 2 * m + 4] = 0.0
     rec = integ.advance(x, v, est, nw, nt * h, acc_w, window=True, stride=stride)
     nrec = rec.shape[0]
     t = nt * h + h * stride * np.arange(1, nrec + 1)
@@ -280,6 +280,7 @@ def simulate_rattle(
             "steps": nt + nw,
             "stride": stride,
             "halves_differ": float(steady),
+            "unconverged_steps": int(acc_w[base + 4]),
         },
     )
 

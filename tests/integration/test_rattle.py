@@ -282,3 +282,11 @@ def test_rattle_map_cli_on_a_local_cluster_and_an_existing_scheduler(run_cli, tm
     assert serial.read_bytes() == local.read_bytes() == remote.read_bytes()
     r = run_cli("rattle-map", *grid, "--scheduler", "tcp://127.0.0.1:9", "-o", remote)
     assert r.status == 2 and "cannot connect" in r.err
+
+
+def test_every_step_converges_in_the_studies():
+    """The Newton iteration of each step reaches round-off in every study run."""
+    for clutch in ("static", "A", "D"):
+        for order in (1, 2, 3, 4):
+            run = simulate_rattle(clutch, 750, [f"{order}:300"], transient=0.5, duration=0.5)
+            assert run.info["unconverged_steps"] == 0, (clutch, order)

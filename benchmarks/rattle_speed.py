@@ -142,7 +142,7 @@ def bench(name):
         f"mesh {e_cf[2]:.1e}); DOP853 rtol 1e-10 vs reference {e_check[0]:.1e}"
     )
     matched = None
-    for rtol in (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9):
+    for rtol in (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 1e-9):
         sol = solve_ivp(
             rhs,
             (t0, t_eval[-1]),

@@ -228,6 +228,8 @@ def rattle_study_plot(table, paper=None):
             a.bar(x + k * width, g[m], width, label=c)
     for a, lab in zip(ax, labels):
         a.set_ylabel(lab, fontsize="small")
+    ax[0].set_yscale("log")  # the displacement falls as 1/ω² above the clutch mode
+    ax[1].set_yscale("log")
     ax[0].legend(fontsize="small")
     ax[-1].set_xticks(x + 0.4 - width / 2, [f"{f:g} Hz" for f in freqs])
     fig.tight_layout()

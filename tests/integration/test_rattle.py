@@ -231,7 +231,7 @@ def test_rattle_map_cli_serial_with_plot(run_cli, tmp_path):
     assert list(df.columns[:2]) == ["rpm", "torque_nm"] and len(df) == 4
     assert png.stat().st_size > 5_000
     r = run_cli("rattle-map", "--metric", "loudness", "-o", out)
-    assert r.status == 2 and "did you mean" not in r.err or "valid" in r.err
+    assert r.status == 2 and "unknown map metric 'loudness'" in r.err and "valid" in r.err
 
 
 @pytest.mark.parametrize("clutch", ["static", "D"])

@@ -118,17 +118,24 @@ def _element(kind, prm, s0, ds, state, h):
     return fb, dfb, W, dv, T1
 
 
-def _residual(kinds, eprm, s0, s, est, h, p, Q, fb, dfb, W, dV, newst, g):
-    """Element forces at increments ``s``; ``g`` = −(s − p + Q fbar); returns |g|²."""
-    m = s.shape[0]
-    for e in range(m):
-        fb[e], dfb[e], W[e], dV[e], newst[e] = _element(kinds[e], eprm[e], s0[e], s[e], est[e], h)
+def _residual(kinds, eprm, ec, s0, s, est, h, p, Q, fe, fb, dfb, W, dV, newst, g):
+    """Element forces at coordinate increments ``s``, summed per coordinate into ``fb``;
+    ``g`` = −(s − p + Q fbar); returns |g|²."""
+    mc = s.shape[0]
+    for c in range(mc):
+        fb[c] = 0.0
+        dfb[c] = 0.0
+    for e in range(kinds.shape[0]):
+        c = ec[e]
+        fe[e], de, W[e], dV[e], newst[e] = _element(kinds[e], eprm[e], s0[c], s[c], est[e], h)
+        fb[c] += fe[e]
+        dfb[c] += de
     res = 0.0
-    for e in range(m):
-        a = s[e] - p[e]
-        for f in range(m):
-            a += Q[e, f] * fb[f]
-        g[e] = -a
+    for c in range(mc):
+        a = s[c] - p[c]
+        for f in range(mc):
+            a += Q[c, f] * fb[f]
+        g[c] = -a
         res += a * a
     return res
 
@@ -165,6 +172,7 @@ def _run(
     K,
     Cg,
     Bm,
+    ec,
     kinds,
     eprm,
     x,
@@ -186,7 +194,11 @@ def _run(
 ):
     """Advance ``nsteps`` steps in place; record every ``stride``-th state into ``rec``.
 
-    ``Linv`` is :math:`L^{-1}`, ``P`` = B L⁻¹ and ``Q`` = h B L⁻¹ Bᵀ.
+    ``Bm`` holds the distinct element coordinates (rows b), ``ec`` the coordinate of each
+    element (elements on one coordinate, as the clutch's friction and spring, share one
+    Newton unknown); ``Linv`` is :math:`L^{-1}`, ``P`` = B L⁻¹ and ``Q`` = h B L⁻¹ Bᵀ;
+    ``mesh`` is the mesh's element index. ``rec`` rows: x, v, element states, coordinate
+    mean forces.
 
     ``acc`` collects, from step ``wstart`` on: [0..ng) dissipation of the dashpot groups,
     [ng..ng+m) work into each nonlinear element, [ng+m..ng+2m) its stored-energy change,
@@ -195,31 +207,35 @@ def _run(
     (for the energy balance).
     """
     N = x.shape[0]
-    m = Bm.shape[0]
+    m = kinds.shape[0]  # elements
+    mc = Bm.shape[0]  # their distinct coordinates
     ng = Cg.shape[0]
     r = np.zeros(N)
     dx = np.zeros(N)
-    s0 = np.zeros(m)
-    s = np.zeros(m)
-    fb = np.zeros(m)
-    dfb = np.zeros(m)
+    s0 = np.zeros(mc)
+    s = np.zeros(mc)
+    fb = np.zeros(mc)
+    dfb = np.zeros(mc)
+    J = np.zeros((mc, mc))
+    g = np.zeros(mc)
+    d = np.zeros(mc)
+    strial = np.zeros(mc)
+    p = np.zeros(mc)
+    fe = np.zeros(m)
     W = np.zeros(m)
     dV = np.zeros(m)
     newst = np.zeros(m)
-    J = np.zeros((m, m))
-    g = np.zeros(m)
-    d = np.zeros(m)
-    strial = np.zeros(m)
-    p = np.zeros(m)
     nh = hamp.shape[0]
     ir = 0
     base = ng + 2 * m
+    cm = ec[mesh] if mesh >= 0 else 0
+    tm = eprm[mesh, 2] if mesh >= 0 else 0.0
     prev_contact = False
     if mesh >= 0:
         sm = 0.0
         for j in range(N):
-            sm += Bm[mesh, j] * x[j]
-        prev_contact = abs(sm) > eprm[mesh, 2]
+            sm += Bm[cm, j] * x[j]
+        prev_contact = abs(sm) > tm
     for n in range(nsteps):
         ta = t0 + n * h
         tb = ta + h
@@ -234,62 +250,59 @@ def _run(
                 a += K[i, j] * x[j]
             fi = fconst[i] + (Fm - fconst[fnode] if i == fnode else 0.0)
             r[i] = 2.0 * Mv[i] * v[i] + h * (fi - a)
-        for e in range(m):
+        for c in range(mc):
             a = 0.0
             b0 = 0.0
             for j in range(N):
-                a += P[e, j] * r[j]
-                b0 += Bm[e, j] * x[j]
-            p[e] = a
-            s0[e] = b0
-        for e in range(m):  # start: every element carries its last step's mean force
-            a = p[e]
-            for f in range(m):
-                a -= Q[e, f] * fb[f]
-            s[e] = a
+                a += P[c, j] * r[j]
+                b0 += Bm[c, j] * x[j]
+            p[c] = a
+            s0[c] = b0
+        for c in range(mc):  # start: every coordinate carries its last step's mean force
+            a = p[c]
+            for f in range(mc):
+                a -= Q[c, f] * fb[f]
+            s[c] = a
         # Newton on s = p - Q fbar(s) (a monotone map), with a backtracking line search on
         # the residual: the contact damping makes fbar only piecewise smooth
-        res = _residual(kinds, eprm, s0, s, est, h, p, Q, fb, dfb, W, dV, newst, g)
+        res = _residual(kinds, eprm, ec, s0, s, est, h, p, Q, fe, fb, dfb, W, dV, newst, g)
         conv = False
         for _it in range(60):
             big = 0.0
-            for e in range(m):
-                big = max(big, abs(p[e]), abs(s[e]))
+            for c in range(mc):
+                big = max(big, abs(p[c]), abs(s[c]))
             if res <= (1e-13 * big) ** 2:
                 conv = True
                 break
-            for e in range(m):
-                for f in range(m):
-                    J[e, f] = Q[e, f] * dfb[f] + (1.0 if e == f else 0.0)
-            _solve_small(J, g, m)
+            for c in range(mc):
+                for f in range(mc):
+                    J[c, f] = Q[c, f] * dfb[f] + (1.0 if c == f else 0.0)
+            _solve_small(J, g, mc)
             small = True
-            for e in range(m):
-                d[e] = g[e]
-                strial[e] = s[e]
-                if abs(d[e]) > 1e-15 * (abs(s0[e]) + abs(s[e])) + 1e-300:
+            for c in range(mc):
+                d[c] = g[c]
+                strial[c] = s[c]
+                if abs(d[c]) > 1e-15 * (abs(s0[c]) + abs(s[c])) + 1e-300:
                     small = False
             if small:  # the step is at round-off: as converged as it gets
                 conv = True
                 break
             lam = 1.0
             for _ls in range(30):
-                for e in range(m):
-                    s[e] = strial[e] + lam * d[e]
-                rt = _residual(kinds, eprm, s0, s, est, h, p, Q, fb, dfb, W, dV, newst, g)
+                for c in range(mc):
+                    s[c] = strial[c] + lam * d[c]
+                rt = _residual(kinds, eprm, ec, s0, s, est, h, p, Q, fe, fb, dfb, W, dV, newst, g)
                 if rt < res:
                     break
                 lam *= 0.5
             res = rt
         if not conv:
             acc[base + 4] += 1.0
-        for e in range(m):
-            fb[e], dfb[e], W[e], dV[e], newst[e] = _element(
-                kinds[e], eprm[e], s0[e], s[e], est[e], h
-            )
+        # (the element forces, works and states are those of the last evaluation, at s)
         for i in range(N):
             a = r[i]
-            for e in range(m):
-                a -= h * Bm[e, i] * fb[e]
+            for c in range(mc):
+                a -= h * Bm[c, i] * fb[c]
             r[i] = a
         for i in range(N):
             a = 0.0
@@ -326,10 +339,10 @@ def _run(
             sm = 0.0
             am = 0.0
             for j in range(N):
-                sm += Bm[mesh, j] * (x[j] + dx[j])
+                sm += Bm[cm, j] * (x[j] + dx[j])
                 if Mv[j] > 0.0:
-                    am += Bm[mesh, j] * (2.0 * (dx[j] / h - v[j])) / h
-            contact = abs(sm) > eprm[mesh, 2]
+                    am += Bm[cm, j] * (2.0 * (dx[j] / h - v[j])) / h
+            contact = abs(sm) > tm
             if inw:
                 if abs(am) > acc[base + 1]:
                     acc[base + 1] = abs(am)
@@ -351,7 +364,8 @@ def _run(
                 rec[ir, N + i] = v[i]
             for e in range(m):
                 rec[ir, 2 * N + e] = est[e]
-                rec[ir, 2 * N + m + e] = fb[e]
+            for c in range(mc):
+                rec[ir, 2 * N + m + c] = fb[c]
             ir += 1
     return ir
 

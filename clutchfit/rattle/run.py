@@ -294,8 +294,9 @@ class Integrator:
         self.hamp = np.asarray(hamp, float)
         self.hphase = np.asarray(hphase, float)
         self.Linv = np.linalg.inv(2.0 * np.diag(sys.M) / h + sys.C + 0.5 * h * sys.K)
-        self.P = sys.B @ self.Linv
-        self.Q = self.h * self.P @ sys.B.T
+        self.coords, self.ecoord = sys.coordinates
+        self.P = self.coords @ self.Linv
+        self.Q = self.h * self.P @ self.coords.T
 
     def accumulator(self) -> np.ndarray:
         return kernel.accumulator(len(self.sys.Cg), len(self.sys.kinds))
@@ -305,12 +306,12 @@ class Integrator:
 
         ``acc`` collects the energies (see :func:`clutchfit.rattle.kernel.run`), the window
         quantities only when ``window``. Returns the states recorded every ``stride`` steps,
-        rows ``[x (N), v (N), element states (m), element mean forces (m)]``.
+        rows ``[x (N), v (N), element states (m), coordinate mean forces]``.
         """
         sys = self.sys
         N, m = sys.K.shape[0], len(sys.kinds)
         rows = nsteps // stride if stride > 0 else 0
-        rec = np.zeros((max(rows, 1), 2 * N + 2 * m))
+        rec = np.zeros((max(rows, 1), 2 * N + m + self.coords.shape[0]))
         n = kernel.run(
             self.Linv,
             self.P,
@@ -318,7 +319,8 @@ class Integrator:
             sys.M,
             sys.K,
             sys.Cg,
-            sys.B,
+            self.coords,
+            self.ecoord,
             sys.kinds,
             sys.eprm,
             x,

@@ -57,6 +57,21 @@ class System:
     mean_free: bool = False
 
     @property
+    def coordinates(self) -> tuple[np.ndarray, np.ndarray]:
+        """The distinct element vectors (rows) and each element's row: elements on one
+        coordinate share one unknown of the step's Newton iteration."""
+        rows, index = [], []
+        for b in self.B:
+            for k, r in enumerate(rows):
+                if np.array_equal(r, b):
+                    index.append(k)
+                    break
+            else:
+                rows.append(b)
+                index.append(len(rows) - 1)
+        return np.array(rows), np.array(index, dtype=np.int64)
+
+    @property
     def C(self) -> np.ndarray:
         return self.Cg.sum(axis=0)
 

@@ -2,5 +2,6 @@
 
 from .gearbox import Gearbox
 from .run import Harmonic, RattleRun, simulate_rattle
+from .studies import rattle_map, table2, table3
 
-__all__ = ["Gearbox", "Harmonic", "RattleRun", "simulate_rattle"]
+__all__ = ["Gearbox", "Harmonic", "RattleRun", "rattle_map", "simulate_rattle", "table2", "table3"]

@@ -56,8 +56,8 @@ class Gearbox:
     c_shaft: float = _p(
         1.0,
         "N·m·s/rad",
-        "input-shaft damping (structural, spline friction, oil): about 5 % of critical for"
-        " its mode with J2 and J3 (~330 Hz)",
+        "input-shaft damping (structural, spline friction, oil): about 10 % of critical for"
+        " its mode between J2 and J3 (~330 Hz)",
     )
     r3: float = _p(0.030, "m", "base radius of the input (driving) gear")
     r4: float = _p(0.045, "m", "base radius of the loose (driven) gear: ratio 1.5")
